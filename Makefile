@@ -1,0 +1,118 @@
+# liqdem: build, test and run everything from a clean clone (GNU make).
+# `make help` lists the targets and variables.
+
+SHELL := /bin/bash
+.SHELLFLAGS := -eu -o pipefail -c
+.DEFAULT_GOAL := help
+.DELETE_ON_ERROR:
+
+# ---- variables you may set on the command line ------------------------------
+PYTHON      ?= $(shell command -v python3.11 2>/dev/null)
+SCALE       ?= quick
+THREADS     ?= 2
+PYTEST_ARGS ?=
+BENCH_ARGS  ?=
+
+# ---- fixed paths ---------------------------------------------------------------
+VENV      := .venv
+PY        := $(VENV)/bin/python
+ENV_STAMP := $(VENV)/.env-stamp
+STAMP     := $(VENV)/.stamp
+DATA_DIR   = data/$(SCALE)
+
+# ---- environment for every recipe ---------------------------------------------
+export NUMBA_CACHE_DIR ?= $(CURDIR)/.numba_cache
+export NUMBA_THREADING_LAYER ?= omp
+export MPLBACKEND := Agg
+export PYTHONHASHSEED := 0
+# Numba's own thread count (NUMBA_NUM_THREADS) governs the DEM kernels; keep the
+# OpenMP/BLAS pools used by numpy at one thread so OMP_NUM_THREADS set in the
+# caller's shell changes nothing.
+export OMP_NUM_THREADS := 1
+# Use the kernel spec installed in .venv, never one from the user's home.
+export JUPYTER_PREFER_ENV_PATH := 1
+export JUPYTER_PLATFORM_DIRS := 1
+
+.PHONY: help venv test data book book-only bench clean distclean
+
+help:
+	@echo "liqdem make targets"
+	@echo ""
+	@echo "  make book        run the simulations for SCALE (make data), then build the book"
+	@echo "                   into book/_build/html (open book/_build/html/intro.html)"
+	@echo "  make test        run the test suite: $(PY) -m pytest \$$PYTEST_ARGS"
+	@echo "  make data        run all simulations: liqdem run all --scale SCALE --out data/SCALE"
+	@echo "  make book-only   build the book from the data already in data/SCALE"
+	@echo "  make bench       run the benchmarks: bench/run_bench.py \$$BENCH_ARGS"
+	@echo "  make venv        create or refresh .venv from environment.txt (the others do this too)"
+	@echo "  make clean       remove book/_build, .numba_cache, .pytest_cache and __pycache__ folders"
+	@echo "  make distclean   clean, and also remove .venv and data/"
+	@echo ""
+	@echo "Variables (current value in brackets):"
+	@printf '  %-22s %s\n' \
+	  "SCALE [$(SCALE)]" "ci | quick | paper: simulation size for data and book" \
+	  "THREADS [$(THREADS)]" "NUMBA_NUM_THREADS for make data / book / book-only" \
+	  "PYTEST_ARGS [$(PYTEST_ARGS)]" "extra pytest arguments, e.g. PYTEST_ARGS='-m \"not slow\"'" \
+	  "BENCH_ARGS [$(BENCH_ARGS)]" "extra arguments for bench/run_bench.py" \
+	  "PYTHON" "Python 3.11 that creates .venv [$(PYTHON)]" \
+	  "NUMBA_CACHE_DIR" "compiled-kernel cache [$(NUMBA_CACHE_DIR)]" \
+	  "NUMBA_THREADING_LAYER" "numba threading layer [$(NUMBA_THREADING_LAYER)]"
+
+# ---- the virtual environment ---------------------------------------------------
+# Recreated from scratch whenever environment.txt changes; the editable liqdem
+# install is redone whenever pyproject.toml changes.
+$(ENV_STAMP): environment.txt
+	@if [ -z "$(PYTHON)" ]; then \
+	  echo "error: python3.11 was not found on PATH." >&2; \
+	  echo "       Install Python 3.11 (Debian: apt-get install -y python3.11 python3.11-venv)" >&2; \
+	  echo "       or name it: make PYTHON=/path/to/python3.11 ..." >&2; \
+	  exit 1; \
+	fi
+	@"$(PYTHON)" -c 'import sys; sys.exit(0 if sys.version_info[:2] == (3, 11) else 1)' || { \
+	  echo "error: $(PYTHON) is not Python 3.11." >&2; exit 1; }
+	rm -rf $(VENV)
+	"$(PYTHON)" -m venv $(VENV)
+	$(VENV)/bin/pip install --no-input -r environment.txt
+	touch $@
+
+$(STAMP): $(ENV_STAMP) pyproject.toml
+	$(VENV)/bin/pip install --no-input --no-deps --no-build-isolation -e .
+	touch $@
+
+venv: $(STAMP)
+
+# ---- tests ---------------------------------------------------------------------
+test: $(STAMP)
+	$(PY) -m pytest $(PYTEST_ARGS)
+
+# ---- simulations and book ----------------------------------------------------
+data book book-only: export NUMBA_NUM_THREADS := $(THREADS)
+
+# --all re-reads every page; execute_notebooks: force (book/_config.yml) re-runs
+# every notebook; -W turns each warning, a failing cell included, into a failure.
+define build_book
+	LIQDEM_DATA="$(CURDIR)/$(DATA_DIR)" $(VENV)/bin/jupyter-book build --all book -W --keep-going
+	@echo "book: file://$(CURDIR)/book/_build/html/intro.html"
+endef
+
+data: $(STAMP)
+	$(PY) -m liqdem run all --scale $(SCALE) --out $(DATA_DIR)
+
+book: data
+	$(build_book)
+
+book-only: $(STAMP)
+	$(build_book)
+
+# ---- benchmarks ----------------------------------------------------------------
+bench: $(STAMP)
+	$(PY) bench/run_bench.py $(BENCH_ARGS)
+
+# ---- cleaning ------------------------------------------------------------------
+clean:
+	rm -rf book/_build .numba_cache .pytest_cache
+	find . \( -path ./.venv -o -path ./.git -o -path ./data \) -prune \
+	  -o -type d -name __pycache__ -print0 | xargs -0 -r rm -rf
+
+distclean: clean
+	rm -rf $(VENV) data

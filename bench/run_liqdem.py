@@ -1,0 +1,114 @@
+#!/usr/bin/env python3
+"""Timed stage for liqdem (ours), run by bench/run_bench.py in a subprocess.
+
+usage: run_liqdem.py PACK STEPS WARMUP [--dt DT] [--no-rolling]
+
+PACK is a packing text file ('# cell Lx Ly Lz' header, then 'x y z r' in metres).
+The number of threads is taken from the environment (NUMBA_NUM_THREADS), as for any
+numba program.  Prints exactly one JSON line on stdout: wall_s of the STEPS timed steps
+(after WARMUP untimed ones, which include JIT compilation / cache loading), steps, dt,
+n_particles, threads, contacts per particle, pressure at the end, neighbour rebuilds.
+"""
+import argparse
+import json
+import os
+import sys
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+sys.path.insert(0, os.path.join(os.path.dirname(HERE), 'src'))   # works without an installed package too
+
+import peers  # noqa: E402
+
+
+def _get(obj, *names, default=None):
+    """Attribute or mapping lookup, first name that exists."""
+    for n in names:
+        if isinstance(obj, dict) and n in obj:
+            return obj[n]
+        if hasattr(obj, n):
+            return getattr(obj, n)
+    return default
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument('pack', help='packing text file')
+    ap.add_argument('steps', type=int, help='timed steps')
+    ap.add_argument('warmup', type=int, help='untimed warm-up steps before the timed ones')
+    ap.add_argument('--dt', type=float, default=None,
+                    help='time step [s]; default: 10%% of the Rayleigh time of the smallest particle')
+    ap.add_argument('--strain-rate', type=float, default=peers.AXIAL_STRAIN_RATE,
+                    help='axial (z) compressive strain rate [1/s], x and y fixed (default %(default)s)')
+    ap.add_argument('--no-rolling', action='store_true', help='switch rolling resistance off')
+    a = ap.parse_args(argv)
+
+    import inspect
+
+    import numpy as np
+    import numba
+    try:                                   # the engine keeps its parameter classes in liqdem.params
+        from liqdem.params import Material, RollingResistance
+    except ImportError:
+        from liqdem.material import Material, RollingResistance
+    from liqdem.simulation import Simulation
+    from liqdem.control import CellControl, AxisControl
+
+    pk = peers.read_packing(a.pack)
+    dt = a.dt if a.dt is not None else peers.common_dt(pk)
+    xyzr = np.asarray(pk.xyzr, dtype=np.float64)
+    cell = np.diag(np.asarray(pk.cell, dtype=np.float64))     # columns = cell vectors
+    rolling = None if a.no_rolling else RollingResistance(stiffness_coefficient=2.0, coefficient=12.0,
+                                                          lever_arm='contact_radius')
+    mat = Material(shear_modulus=peers.SHEAR_MODULUS, poisson_ratio=peers.POISSON, density=peers.DENSITY,
+                   friction=peers.FRICTION, rolling=rolling)
+
+    t_setup = time.perf_counter()
+    kw = dict(material=mat)
+    if 'integration' in inspect.signature(Simulation.from_packing).parameters:
+        from liqdem.params import Integration
+        kw['integration'] = Integration(local_damping=peers.LOCAL_DAMPING, dt=dt)
+    else:
+        kw.update(damping=peers.LOCAL_DAMPING, dt=dt)
+    sim = Simulation.from_packing(xyzr[:, :3].copy(), xyzr[:, 3].copy(), cell, **kw)
+    sim.control = CellControl(x=AxisControl.strain_rate(0.0), y=AxisControl.strain_rate(0.0),
+                              z=AxisControl.strain_rate(a.strain_rate))
+    t0 = time.perf_counter()
+    # Two calls: a later run() goes through code paths the first one skips (the rebuild check of
+    # an existing list), which would otherwise be JIT-compiled inside the timed steps.
+    first = min(1, a.warmup)
+    sim.run(first)
+    sim.run(a.warmup - first)
+    t1 = time.perf_counter()
+    rb0 = _get(sim, 'n_rebuilds', default=0) or 0
+    t2 = time.perf_counter()
+    sim.run(a.steps)
+    t3 = time.perf_counter()
+    rebuilds = (_get(sim, 'n_rebuilds', default=0) or 0) - rb0
+    m = sim.measure()
+
+    try:
+        layer = numba.threading_layer()
+    except Exception:      # no parallel region executed yet
+        layer = None
+    res = dict(code='liqdem', n_particles=int(len(xyzr)), threads=int(numba.get_num_threads()),
+               dt=float(_get(sim, 'dt', default=dt)), steps=a.steps, warmup=a.warmup, wall_s=t3 - t2,
+               setup_s=t0 - t_setup, warmup_s=t1 - t0,
+               contacts_per_particle=_float(_get(m, 'coordination_number', 'Z', 'contacts_per_particle')),
+               p_end_pa=_float(_get(m, 'p', 'pressure')),
+               neighbour_rebuilds=int(rebuilds), rebuilds_total=int(_get(sim, 'n_rebuilds', default=0) or 0),
+               rolling=not a.no_rolling, skin=_float(_get(sim, 'skin')),
+               numba=numba.__version__, threading_layer=layer)
+    print(json.dumps(res), flush=True)
+
+
+def _float(v):
+    try:
+        return float(v)
+    except (TypeError, ValueError):
+        return None
+
+
+if __name__ == '__main__':
+    main()

@@ -1,0 +1,109 @@
+"""Particle kernel: gather pair forces, PFC local damping, centred-difference update.
+
+For particle i the net force F and torque T are summed from the pair outputs in a
+fixed order (its own rows, then the pairs where it is second), so the sums do not
+depend on the thread count.  Local damping (PFC, physics.md §4) acts on each of
+the six degrees of freedom against the fluctuating velocity:
+
+    F_k ← F_k − α·|F_k|·sign(v_k),   T_k ← T_k − α·|T_k|·sign(ω_k)
+
+then v ← v + Δt·F/m, ω ← ω + Δt·T/I (velocities at half steps), and the
+fractional position advances by s ← s + Δt·h⁻¹·v (the affine part of the motion
+is carried by the cell itself).
+"""
+
+import math
+
+import numpy as np
+from numba import njit, prange
+
+from .mat3 import build_displacement2
+
+PBLOCK = 1024
+
+
+@njit(cache=True, inline="always")
+def _sign(x):
+    return (x > 0.0) - (x < 0.0)
+
+
+@njit(cache=True, parallel=True, error_model="numpy")
+def advance_particles(s, v, w, minv, iinv, h_build, hinv, s_build, rowptr, tptr, tidx, pf,
+                      dt, alpha, bmax):
+    """One centred-difference update of all particles.
+
+    Shapes: s, v, w, s_build (N, 3); minv, iinv (N,); h_build, hinv (3, 3); rowptr, tptr (N+1,);
+    tidx (M,); pf (M, 9); bmax (ceil(N/PBLOCK), 2) receives per block the largest squared
+    displacement |h_build·(s − s_build)|² since the last list build (m²) and a non-finite flag.
+    """
+    n = s.shape[0]
+    nb = (n + PBLOCK - 1) // PBLOCK
+    for b in prange(nb):
+        mx = 0.0
+        bad = 0.0
+        for i in range(b * PBLOCK, min(n, (b + 1) * PBLOCK)):
+            f0 = 0.0
+            f1 = 0.0
+            f2 = 0.0
+            t0 = 0.0
+            t1 = 0.0
+            t2 = 0.0
+            for p in range(rowptr[i], rowptr[i + 1]):
+                f0 += pf[p, 0]
+                f1 += pf[p, 1]
+                f2 += pf[p, 2]
+                t0 += pf[p, 3]
+                t1 += pf[p, 4]
+                t2 += pf[p, 5]
+            for q in range(tptr[i], tptr[i + 1]):
+                p = tidx[q]
+                f0 -= pf[p, 0]
+                f1 -= pf[p, 1]
+                f2 -= pf[p, 2]
+                t0 += pf[p, 6]
+                t1 += pf[p, 7]
+                t2 += pf[p, 8]
+            if alpha > 0.0:
+                f0 -= alpha * abs(f0) * _sign(v[i, 0])
+                f1 -= alpha * abs(f1) * _sign(v[i, 1])
+                f2 -= alpha * abs(f2) * _sign(v[i, 2])
+                t0 -= alpha * abs(t0) * _sign(w[i, 0])
+                t1 -= alpha * abs(t1) * _sign(w[i, 1])
+                t2 -= alpha * abs(t2) * _sign(w[i, 2])
+            a = dt * minv[i]
+            v[i, 0] += a * f0
+            v[i, 1] += a * f1
+            v[i, 2] += a * f2
+            c = dt * iinv[i]
+            w[i, 0] += c * t0
+            w[i, 1] += c * t1
+            w[i, 2] += c * t2
+            s[i, 0] += dt * (hinv[0, 0] * v[i, 0] + hinv[0, 1] * v[i, 1] + hinv[0, 2] * v[i, 2])
+            s[i, 1] += dt * (hinv[1, 0] * v[i, 0] + hinv[1, 1] * v[i, 1] + hinv[1, 2] * v[i, 2])
+            s[i, 2] += dt * (hinv[2, 0] * v[i, 0] + hinv[2, 1] * v[i, 1] + hinv[2, 2] * v[i, 2])
+            e0 = s[i, 0] - s_build[i, 0]
+            e1 = s[i, 1] - s_build[i, 1]
+            e2 = s[i, 2] - s_build[i, 2]
+            q2 = build_displacement2(s, s_build, h_build, i)
+            if q2 > mx:
+                mx = q2
+            if not (math.isfinite(q2) and math.isfinite(w[i, 0] + w[i, 1] + w[i, 2])):
+                bad = 1.0
+        bmax[b, 0] = mx
+        bmax[b, 1] = bad
+
+
+@njit(cache=True, parallel=True)
+def net_forces(n, rowptr, tptr, tidx, pf):
+    """Undamped net contact force and torque per particle, shape (N, 6) (N, N m)."""
+    out = np.zeros((n, 6))
+    for i in prange(n):
+        for p in range(rowptr[i], rowptr[i + 1]):
+            for k in range(6):
+                out[i, k] += pf[p, k]
+        for q in range(tptr[i], tptr[i + 1]):
+            p = tidx[q]
+            for k in range(3):
+                out[i, k] -= pf[p, k]
+                out[i, 3 + k] += pf[p, 6 + k]
+    return out

@@ -1,0 +1,163 @@
+"""Measurements of a packing: stress, density, coordination, contact-force statistics.
+
+All quantities are computed from the pair outputs of the last force evaluation
+(vectorised numpy, deterministic), in SI units with compression positive.
+
+* Love–Weber stress σ = (1/V)·Σ_c (−f_i^c ⊗ d^c) with f_i the contact force on i and
+  d = x_j − x_i, plus the kinetic part (1/V)·Σ_p m v⊗v (fluctuating velocities).
+* p' = tr σ / 3, q = σ_a − σ_r with axial = z and σ_r = (σ_xx + σ_yy)/2.
+* void ratio e = V/V_s − 1 with V_s = Σ (4/3)πR³ (overlaps neglected).
+* Z = 2N_c/N; mechanical Z_m = (2N_c − N_1)/(N − N_0 − N_1) (Thornton 2000: rattlers with 0 or 1
+  contact excluded).
+* fn_mean, fn_cov = std/mean (population) over contacts with F_n > 0.
+* unbalanced-force ratio = mean_i |F_net,i| / mean_c |f^c|.
+* inertial number I = |ε̇_a|·d50·√(ρ_eff/p') with ρ_eff the (scaled) particle density.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+from .kernels.integrate import net_forces
+
+
+@dataclass(frozen=True)
+class Measurements:
+    """One record of a test history (SI units; compression positive)."""
+
+    time: float
+    step: int
+    dt: float
+    stress: np.ndarray            # (3, 3) Pa, contact part
+    kinetic_stress: np.ndarray    # (3, 3) Pa
+    p: float
+    q: float
+    sigma_axial: float
+    sigma_radial: float
+    axial_strain: float
+    radial_strain: float
+    volumetric_strain: float
+    shear_strain: float
+    axial_strain_rate: float
+    void_ratio: float
+    n_contacts: int
+    coordination_number: float
+    mechanical_coordination_number: float
+    fn_mean: float
+    fn_cov: float
+    sliding_fraction: float
+    rolling_yield_fraction: float
+    unbalanced_force_ratio: float
+    kinetic_energy: float
+    inertial_number: float
+
+    def scalars(self) -> dict:
+        d = asdict(self)
+        d.pop("stress")
+        d.pop("kinetic_stress")
+        return d
+
+
+def contact_arrays(sim):
+    """Contacts with F_n > 0 of the last force evaluation.
+
+    Returns a dict of arrays over contacts: ``i``, ``j`` (int32), ``fn`` (N), ``force_i`` (C, 3) total
+    force on i (N), ``ft`` (C, 3) tangential force on i (N), ``branch`` (C, 3) d = x_j − x_i (m),
+    ``status`` (int8: bit 0 sliding, bit 1 rolling at its limit), ``pair`` (index into the list).
+    """
+    sim.refresh_forces()
+    pair = np.flatnonzero(sim.pfn > 0.0)
+    rows = np.repeat(np.arange(sim.n_particles, dtype=np.int32), np.diff(sim.rowptr))
+    i = rows[pair]
+    j = sim.col[pair]
+    ds = sim.s[j] - sim.s[i]
+    ds -= np.rint(ds)
+    d = ds @ sim.h.T
+    return {"pair": pair, "i": i, "j": j.astype(np.int32), "fn": sim.pfn[pair], "force_i": sim.pf[pair, :3],
+            "ft": sim.hist[pair, :3], "branch": d, "status": sim.pst[pair]}
+
+
+def stress_tensor(sim, c=None) -> np.ndarray:
+    """Love–Weber contact stress (3, 3), Pa, compression positive."""
+    c = contact_arrays(sim) if c is None else c
+    return -(c["force_i"].T @ c["branch"]) / sim.volume
+
+
+def kinetic_stress(sim) -> np.ndarray:
+    return (sim.mass[:, None] * sim.v).T @ sim.v / sim.volume
+
+
+def kinetic_energy(sim) -> float:
+    """Translational (fluctuating) plus rotational kinetic energy (J), with the simulated masses."""
+    return float(0.5 * np.sum(sim.mass * np.sum(sim.v ** 2, axis=1))
+                 + 0.5 * np.sum(sim.inertia * np.sum(sim.w ** 2, axis=1)))
+
+
+def elastic_energy(sim) -> float:
+    """Hertz normal elastic energy Σ (8/15)·E*·√R*·δ^{5/2} plus shear springs Σ |F_s|²/(2k_s) (J)."""
+    c = contact_arrays(sim)
+    ri, rj = sim.radius[c["i"]], sim.radius[c["j"]]
+    rstar = ri * rj / (ri + rj)
+    delta = ri + rj - np.linalg.norm(c["branch"], axis=1)
+    m = sim.material
+    un = (8.0 / 15.0) * m.effective_modulus * np.sqrt(rstar) * delta ** 2.5
+    ks = 4.0 * m.shear_modulus * np.sqrt(rstar * delta) / (2.0 - m.poisson_ratio)
+    us = np.sum(c["ft"] ** 2, axis=1) / (2.0 * ks)
+    return float(un.sum() + us.sum())
+
+
+def void_ratio(sim) -> float:
+    vs = (4.0 / 3.0) * math.pi * np.sum(sim.radius ** 3)
+    return float(sim.volume / vs - 1.0)
+
+
+def coordination(n: int, c) -> tuple[int, float, float]:
+    """(N_c, Z, Z_m) from the contact arrays of :func:`contact_arrays`."""
+    nc = int(c["fn"].shape[0])
+    count = np.bincount(np.concatenate([c["i"], c["j"]]), minlength=n)
+    n0 = int(np.sum(count == 0))
+    n1 = int(np.sum(count == 1))
+    z = 2.0 * nc / n
+    denom = n - n0 - n1
+    zm = (2.0 * nc - n1) / denom if denom > 0 else 0.0
+    return nc, z, zm
+
+
+def measure(sim) -> Measurements:
+    c = contact_arrays(sim)
+    sig = stress_tensor(sim, c)
+    ksig = kinetic_stress(sim)
+    p = float(np.trace(sig) / 3.0)
+    s_r = 0.5 * (sig[0, 0] + sig[1, 1])
+    q = float(sig[2, 2] - s_r)
+    eps = sim.strain
+    e_a = float(eps[2])
+    e_r = float(0.5 * (eps[0] + eps[1]))
+    nc, z, zm = coordination(sim.n_particles, c)
+    fn = c["fn"]
+    if nc > 0:
+        fn_mean = float(fn.mean())
+        fn_cov = float(fn.std() / fn_mean)
+        slide = float(np.mean((c["status"] & 1) != 0))
+        roll = float(np.mean((c["status"] & 2) != 0))
+        fmag = float(np.mean(np.linalg.norm(c["force_i"], axis=1)))
+        net = net_forces(sim.n_particles, sim.rowptr, sim.tptr, sim.tidx, sim.pf)
+        ufr = float(np.mean(np.linalg.norm(net[:, :3], axis=1)) / fmag)
+    else:
+        fn_mean = fn_cov = slide = roll = 0.0
+        ufr = float("nan")
+    rate = float(-sim.vgrad[2, 2])
+    rho = sim.material.density * sim.integration.density_scale
+    d50 = 2.0 * float(np.median(sim.radius))
+    inum = abs(rate) * d50 * math.sqrt(rho / p) if p > 0 else float("inf")
+    return Measurements(
+        time=sim.time, step=sim.step, dt=sim.dt, stress=sig, kinetic_stress=ksig, p=p, q=q,
+        sigma_axial=float(sig[2, 2]), sigma_radial=float(s_r), axial_strain=e_a, radial_strain=e_r,
+        volumetric_strain=float(eps.sum()), shear_strain=e_a - e_r, axial_strain_rate=rate,
+        void_ratio=void_ratio(sim), n_contacts=nc, coordination_number=z,
+        mechanical_coordination_number=zm, fn_mean=fn_mean, fn_cov=fn_cov, sliding_fraction=slide,
+        rolling_yield_fraction=roll, unbalanced_force_ratio=ufr, kinetic_energy=kinetic_energy(sim),
+        inertial_number=inum)

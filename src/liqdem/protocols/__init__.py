@@ -1,0 +1,1 @@
+"""The paper's protocols: sample preparation, monotonic and cyclic undrained tests."""

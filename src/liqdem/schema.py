@@ -1,0 +1,421 @@
+"""The versioned schema of liqdem's NetCDF files, and a validator for it.
+
+The canonical, machine-readable schema is ``data_schema/schema.json`` in the
+source tree (``data_schema/README.md`` is its rendered, human-readable page).
+Two kinds of file exist:
+
+``history``
+    the time history of one element test (dimension ``record``);
+``sample``
+    a packing plus everything needed to restart it bit-for-bit.
+
+All quantities are SI (units are CF/udunits strings on each variable), stresses
+and strains are compression positive.
+
+Public API: :func:`load_schema`, :data:`SCHEMA_VERSION`,
+:func:`validate_dataset`, :func:`validate_file`, :func:`annotate`,
+:class:`SchemaError`.  Every validation function returns a list of
+human-readable sentences, one per violation; an empty list means valid.
+"""
+
+from __future__ import annotations
+
+import functools
+import json
+from datetime import datetime
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+__all__ = [
+    "SCHEMA_VERSION",
+    "SchemaError",
+    "annotate",
+    "kinds",
+    "load_schema",
+    "schema_path",
+    "validate_dataset",
+    "validate_file",
+]
+
+
+class SchemaError(ValueError):
+    """A dataset or file does not follow the liqdem schema.
+
+    ``violations`` holds the individual messages (also joined in ``str(err)``).
+    """
+
+    def __init__(self, violations: list[str] | str, path: str | None = None):
+        if isinstance(violations, str):
+            violations = [violations]
+        self.violations = list(violations)
+        self.path = path
+        where = f" in {path}" if path else ""
+        head = f"{len(self.violations)} schema violation(s){where}:"
+        super().__init__("\n  - ".join([head, *self.violations]))
+
+
+# --------------------------------------------------------------------------
+# Loading the schema
+# --------------------------------------------------------------------------
+
+def schema_path() -> Path:
+    """Path of the schema JSON in use.
+
+    Package data ``liqdem/_schema/schema.json`` wins if a build shipped it;
+    otherwise the source tree's ``data_schema/schema.json`` (editable install).
+    """
+    try:
+        packaged = resources.files("liqdem") / "_schema" / "schema.json"
+        if packaged.is_file():
+            return Path(str(packaged))
+    except (ModuleNotFoundError, TypeError):  # pragma: no cover - odd installs
+        pass
+    repo_copy = Path(__file__).resolve().parents[2] / "data_schema" / "schema.json"
+    if not repo_copy.is_file():
+        raise FileNotFoundError(
+            f"liqdem schema not found: looked for package data liqdem/_schema/schema.json "
+            f"and for {repo_copy} (liqdem must be installed editable from its source tree)"
+        )
+    return repo_copy
+
+
+@functools.lru_cache(maxsize=1)
+def _cached_schema() -> str:
+    return schema_path().read_text(encoding="utf-8")
+
+
+def load_schema() -> dict:
+    """Return the parsed schema (a fresh dict each call; safe to modify)."""
+    return json.loads(_cached_schema())
+
+
+SCHEMA_VERSION: str = load_schema()["schema_version"]
+
+
+def kinds() -> list[str]:
+    """Names of the file kinds the schema defines."""
+    return sorted(load_schema()["kinds"])
+
+
+# --------------------------------------------------------------------------
+# Helpers
+# --------------------------------------------------------------------------
+
+def _major(version: str) -> int | None:
+    parts = str(version).split(".")
+    if len(parts) != 3 or not all(p.isdigit() for p in parts):
+        return None
+    return int(parts[0])
+
+
+def _type_name(value: Any) -> str:
+    if isinstance(value, np.ndarray):
+        return f"an array of {value.dtype} with shape {value.shape}"
+    if isinstance(value, (list, tuple)):
+        return f"a {type(value).__name__} of {len(value)} values"
+    if isinstance(value, (bool, np.bool_)):
+        return "a boolean"
+    if isinstance(value, (int, np.integer)):
+        return f"an integer ({value!r})"
+    if isinstance(value, (float, np.floating)):
+        return f"a float ({value!r})"
+    if isinstance(value, str):
+        return f"a string ({value[:40]!r})"
+    return f"a {type(value).__name__}"
+
+
+def _type_ok(value: Any, expected: str) -> bool:
+    if isinstance(value, (bool, np.bool_)):
+        return False
+    if expected == "str":
+        return isinstance(value, str)
+    if expected == "int":
+        return isinstance(value, (int, np.integer))
+    if expected == "float":  # an integer is an acceptable real number
+        return isinstance(value, (int, float, np.integer, np.floating))
+    raise ValueError(f"schema error: unknown attribute type {expected!r}")
+
+
+def _condition_holds(cond: dict | None, attrs: dict) -> bool:
+    return cond is not None and attrs.get(cond["attr"]) == cond["equals"]
+
+
+def _is_required(entry: dict, attrs: dict) -> bool:
+    return bool(entry.get("required")) or _condition_holds(entry.get("required_when"), attrs)
+
+
+def _why_required(entry: dict) -> str:
+    cond = entry.get("required_when")
+    if entry.get("required") or cond is None:
+        return "required"
+    return f"required when {cond['attr']} == {cond['equals']!r}"
+
+
+def _check_format(name: str, value: str, fmt: str | None) -> list[str]:
+    if fmt == "json":
+        try:
+            parsed = json.loads(value)
+        except (TypeError, ValueError) as exc:
+            return [f"Global attribute '{name}' must be a JSON object but does not parse "
+                    f"as JSON ({exc})."]
+        if not isinstance(parsed, dict):
+            return [f"Global attribute '{name}' must be a JSON object but parses as a JSON "
+                    f"{type(parsed).__name__}."]
+    elif fmt == "iso8601":
+        try:
+            datetime.fromisoformat(value)
+        except ValueError:
+            return [f"Global attribute '{name}' must be an ISO 8601 date-time but is {value!r}."]
+    elif fmt == "semver":
+        if _major(value) is None:
+            return [f"Global attribute '{name}' must be a version MAJOR.MINOR.PATCH but "
+                    f"is {value!r}."]
+    return []
+
+
+# --------------------------------------------------------------------------
+# Validation
+# --------------------------------------------------------------------------
+
+def _check_attributes(spec: dict, attrs: dict) -> list[str]:
+    out = []
+    for a in spec["attributes"]:
+        name = a["name"]
+        if name not in attrs:
+            if _is_required(a, attrs):
+                out.append(f"Global attribute '{name}' ({a['type']}) is missing; it is "
+                           f"{_why_required(a)}.")
+            continue
+        value = attrs[name]
+        if not _type_ok(value, a["type"]):
+            out.append(f"Global attribute '{name}' must be of type {a['type']} but is "
+                       f"{_type_name(value)}.")
+            continue
+        if "allowed" in a and value not in a["allowed"]:
+            out.append(f"Global attribute '{name}' is {value!r}; allowed values are "
+                       f"{', '.join(repr(v) for v in a['allowed'])}.")
+        out.extend(_check_format(name, value, a.get("format")))
+    version = attrs.get("schema_version")
+    if isinstance(version, str) and _major(version) is not None:
+        if _major(version) != _major(SCHEMA_VERSION):
+            out.append(f"Global attribute 'schema_version' is {version!r}, whose major version "
+                       f"is incompatible with this liqdem's schema {SCHEMA_VERSION!r}.")
+    return out
+
+
+def _check_dims(spec: dict, ds) -> list[str]:
+    out = []
+    for d in spec["dims"]:
+        name = d["name"]
+        if name not in ds.sizes:
+            continue
+        size = ds.sizes[name]
+        if d.get("length") is not None and size != d["length"]:
+            out.append(f"Dimension '{name}' must have length {d['length']} but has length {size}.")
+        ref = d.get("length_attr")
+        if ref and ref in ds.attrs and _type_ok(ds.attrs[ref], "int") and size != ds.attrs[ref]:
+            out.append(f"Dimension '{name}' has length {size} but attribute '{ref}' is "
+                       f"{ds.attrs[ref]}; they must be equal.")
+    return out
+
+
+def _check_variable(v: dict, var, required: bool) -> list[str]:
+    name = v["name"]
+    out = []
+    dims = tuple(v["dims"])
+    if tuple(var.dims) != dims:
+        out.append(f"Variable '{name}' must have dims {dims} but has {tuple(var.dims)}.")
+    if np.dtype(var.dtype) != np.dtype(v["dtype"]):
+        out.append(f"Variable '{name}' must have dtype {v['dtype']} but has {var.dtype}.")
+    units = var.attrs.get("units")
+    if units is None:
+        out.append(f"Variable '{name}' has no 'units' attribute; expected {v['units']!r}.")
+    elif units != v["units"]:
+        out.append(f"Variable '{name}' has units {units!r}; expected {v['units']!r}.")
+    if required and var.dtype.kind == "f" and var.ndim > 0:
+        data = np.asarray(var.values)
+        bad = ~np.isfinite(data)
+        if bad.any():
+            first = np.unravel_index(int(np.argmax(bad)), data.shape)
+            dim0 = var.dims[0]
+            label = f"record {first[0]}" if dim0 == "record" else f"{dim0} index {first[0]}"
+            out.append(f"Variable '{name}' contains {int(bad.sum())} non-finite value(s); the "
+                       f"first is {data[first]} at {label}.")
+    return out
+
+
+def _check_pairs(ds) -> list[str]:
+    if not all(n in ds.variables for n in ("pair_i", "pair_j")):
+        return []
+    i = np.asarray(ds["pair_i"].values, dtype=np.int64)
+    j = np.asarray(ds["pair_j"].values, dtype=np.int64)
+    if i.shape != j.shape or i.ndim != 1:
+        return []
+    out = []
+    n = ds.attrs.get("n_particles")
+    if (i >= j).any():
+        k = int(np.argmax(i >= j))
+        out.append(f"Variables 'pair_i'/'pair_j' must satisfy i < j but pair {k} is "
+                   f"({i[k]}, {j[k]}).")
+    if i.size > 1:
+        key_bad = (i[1:] < i[:-1]) | ((i[1:] == i[:-1]) & (j[1:] < j[:-1]))
+        if key_bad.any():
+            k = int(np.argmax(key_bad)) + 1
+            out.append(f"Variables 'pair_i'/'pair_j' must be sorted by i then j but pair {k} "
+                       f"({i[k]}, {j[k]}) follows ({i[k - 1]}, {j[k - 1]}).")
+    out.extend(_check_ids(("pair_i", i), ("pair_j", j), n=n))
+    return out
+
+
+def _check_ids(*named, n) -> list[str]:
+    if n is None or not _type_ok(n, "int"):
+        return []
+    out = []
+    for name, ids in named:
+        bad = (ids < 0) | (ids >= n)
+        if bad.any():
+            k = int(np.argmax(bad))
+            out.append(f"Variable '{name}' holds particle id {ids[k]} at index {k}, outside "
+                       f"[0, n_particles={n}).")
+    return out
+
+
+def _check_snapshots(ds) -> list[str]:
+    names = ("snapshot_offset", "snapshot_record", "contact_snapshot", "contact_i", "contact_j")
+    if not all(n in ds.variables for n in names):
+        return []
+    off = np.asarray(ds["snapshot_offset"].values, dtype=np.int64)
+    rec = np.asarray(ds["snapshot_record"].values, dtype=np.int64)
+    which = np.asarray(ds["contact_snapshot"].values, dtype=np.int64)
+    n_contact = which.size
+    out = []
+    if off.ndim != 1 or which.ndim != 1:
+        return out
+    if off.size and (off[0] != 0 or (np.diff(off) < 0).any() or off[-1] > n_contact):
+        out.append(f"Variable 'snapshot_offset' must start at 0, be non-decreasing and not "
+                   f"exceed len(snapshot_contact)={n_contact}; found {off.tolist()[:8]}.")
+    elif off.size:
+        expected = np.repeat(np.arange(off.size), np.diff(np.append(off, n_contact)))
+        if not np.array_equal(expected, which):
+            out.append("Variable 'contact_snapshot' disagrees with 'snapshot_offset' (CSR layout).")
+    if off.size == 0 and n_contact:
+        out.append(f"Dimension 'snapshot_contact' has {n_contact} rows but there is no snapshot.")
+    n_rec = ds.sizes.get("record")
+    if n_rec is not None and ((rec < 0) | (rec >= n_rec)).any():
+        out.append(f"Variable 'snapshot_record' must index 'record' (0..{n_rec - 1}); found "
+                   f"{rec.tolist()[:8]}.")
+    i = np.asarray(ds["contact_i"].values, dtype=np.int64)
+    j = np.asarray(ds["contact_j"].values, dtype=np.int64)
+    out.extend(_check_ids(("contact_i", i), ("contact_j", j), n=ds.attrs.get("n_particles")))
+    return out
+
+
+def validate_dataset(ds, kind: str | None = None) -> list[str]:
+    """Check an :class:`xarray.Dataset` against the schema of ``kind``.
+
+    ``kind`` defaults to ``ds.attrs['kind']``.  Returns one sentence per
+    violation (missing/wrongly shaped/typed variables, units, attributes,
+    disallowed values, non-JSON ``config``, non-finite values in required
+    float variables, schema major version mismatch, dimension lengths,
+    neighbour-list and snapshot layout); an empty list means the dataset is
+    valid.  Variables, dims and attributes not in the schema are allowed.
+    """
+    schema = load_schema()
+    attrs = dict(ds.attrs)
+    if kind is None:
+        kind = attrs.get("kind")
+        if kind is None:
+            return ["Global attribute 'kind' is missing, so the file kind is unknown "
+                    f"(expected one of {', '.join(sorted(schema['kinds']))})."]
+    if kind not in schema["kinds"]:
+        return [f"Unknown file kind {kind!r}; the schema defines "
+                f"{', '.join(sorted(schema['kinds']))}."]
+    spec = schema["kinds"][kind]
+    out: list[str] = []
+    if "kind" in attrs and attrs["kind"] != kind:
+        out.append(f"Global attribute 'kind' is {attrs['kind']!r} but the dataset is being "
+                   f"validated as {kind!r}.")
+    out.extend(_check_attributes(spec, attrs))
+    out.extend(_check_dims(spec, ds))
+
+    groups_present = {v["group"] for v in spec["variables"]
+                      if v.get("group") and v["name"] in ds.variables}
+    for v in spec["variables"]:
+        name = v["name"]
+        required = _is_required(v, attrs)
+        if name not in ds.variables:
+            if required:
+                out.append(f"Variable '{name}' {tuple(v['dims'])} is missing; it is "
+                           f"{_why_required(v)}.")
+            elif v.get("group") in groups_present:
+                out.append(f"Variable '{name}' is missing; it belongs to the optional group "
+                           f"'{v['group']}', which is all-or-nothing.")
+            continue
+        out.extend(_check_variable(v, ds.variables[name], required))
+
+    if kind == "sample":
+        out.extend(_check_pairs(ds))
+    if kind == "history":
+        out.extend(_check_snapshots(ds))
+    return out
+
+
+def _open_message(path: Path, exc: Exception) -> str:
+    return (f"{path} could not be read as NetCDF: it is not a NetCDF file, or it is "
+            f"truncated or corrupt ({type(exc).__name__}: {exc}).")
+
+
+def open_checked(path, kind: str | None = None):
+    """Open ``path`` into memory and validate it: returns ``(dataset or None, violations)``.
+
+    Used by :func:`validate_file` and :func:`liqdem.ncio.read_dataset`; an
+    unreadable file gives ``(None, [one message])``.
+    """
+    import xarray as xr
+
+    path = Path(path)
+    if not path.is_file():
+        return None, [f"{path} does not exist or is not a regular file."]
+    try:
+        with xr.open_dataset(path, engine="netcdf4", decode_times=False,
+                             decode_timedelta=False, mask_and_scale=False) as raw:
+            ds = raw.load()
+    except (OSError, RuntimeError, ValueError, KeyError, IndexError) as exc:
+        return None, [_open_message(path, exc)]
+    return ds, validate_dataset(ds, kind)
+
+
+def validate_file(path, kind: str | None = None) -> list[str]:
+    """Validate a NetCDF file on disk; see :func:`validate_dataset`.
+
+    A missing file, a file that is not NetCDF or is truncated, and an unknown
+    kind each give a single message instead of an exception.
+    """
+    return open_checked(path, kind)[1]
+
+
+# --------------------------------------------------------------------------
+# Annotation
+# --------------------------------------------------------------------------
+
+def annotate(ds, kind: str):
+    """Return a shallow copy of ``ds`` with ``units``/``long_name`` set from the schema.
+
+    Only missing attributes are filled in: a ``units`` attribute that is
+    already present is never overwritten (relabelling data would hide a unit
+    error; the validator reports it instead).  Data are not copied.
+    """
+    schema = load_schema()
+    if kind not in schema["kinds"]:
+        raise SchemaError(f"Unknown file kind {kind!r}; the schema defines "
+                          f"{', '.join(sorted(schema['kinds']))}.")
+    out = ds.copy(deep=False)
+    for v in schema["kinds"][kind]["variables"]:
+        if v["name"] in out.variables:
+            attrs = out.variables[v["name"]].attrs
+            attrs.setdefault("units", v["units"])
+            attrs.setdefault("long_name", v["long_name"])
+    return out

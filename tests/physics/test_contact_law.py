@@ -1,0 +1,139 @@
+"""Two-sphere checks of the contact law against closed-form results (physics.md §2, §3, §7.1)."""
+
+import math
+
+import numpy as np
+import pytest
+
+from liqdem.params import Integration, Material, RollingResistance
+
+from ..helpers import R, hertz_force, two_spheres
+
+
+@pytest.mark.parametrize("r2", [R, 0.8 * R])
+@pytest.mark.parametrize("rel", [1e-4, 1e-3, 6e-3, 2e-2])
+def test_hertz_normal_force_matches_formula(rel, r2):
+    delta = rel * R
+    sim = two_spheres(delta, r2=r2)
+    sim.refresh_forces()
+    assert sim.col.size == 1
+    expected = hertz_force(delta, R, r2)
+    assert sim.pfn[0] == pytest.approx(expected, rel=1e-9)
+    # the force on sphere 0 pushes it away from sphere 1 (−x) and nothing else
+    assert sim.pf[0, 0] == pytest.approx(-expected, rel=1e-9)
+    assert abs(sim.pf[0, 1]) + abs(sim.pf[0, 2]) == 0.0
+
+
+def test_separated_spheres_feel_nothing():
+    sim = two_spheres(-0.01 * R)          # a gap inside the skin: listed but not touching
+    sim.refresh_forces()
+    assert sim.col.size == 1 and sim.pfn[0] == 0.0 and not sim.pf.any()
+
+
+def _one_step_shear(v_t, delta=5e-3 * R, material=None):
+    mat = material or Material(rolling=None, friction=0.5)
+    sim = two_spheres(delta, material=mat, integration=Integration(local_damping=0.0, dt=1e-8))
+    sim.v[0] = (0.0, v_t, 0.0)
+    sim.run(1)
+    return sim, mat, delta
+
+
+def test_shear_stiffness_is_mindlin_4Ga_over_2_minus_nu():
+    v_t = 1e-6
+    sim, mat, delta = _one_step_shear(v_t)
+    rstar = R / 2
+    a = math.sqrt(rstar * delta)
+    ks = 4 * mat.shear_modulus * a / (2 - mat.poisson_ratio)
+    fs = sim.hist[0, :3]
+    assert fs[1] == pytest.approx(-ks * v_t * 1e-8, rel=1e-9)
+    assert fs[0] == 0.0 and fs[2] == 0.0
+    assert sim.pst[0] & 1 == 0      # below the Coulomb limit: not sliding
+
+
+def test_slip_exactly_at_coulomb_limit():
+    sim, mat, delta = _one_step_shear(100.0)   # one increment of 1e-6 m, far past the limit
+    fs = np.linalg.norm(sim.hist[0, :3])
+    assert fs == pytest.approx(mat.friction * hertz_force(delta), rel=1e-12)
+    assert sim.pst[0] & 1 == 1
+
+
+def test_frictionless_contact_has_no_shear_force():
+    sim, mat, _ = _one_step_shear(100.0, material=Material(rolling=None, friction=0.0))
+    assert not sim.hist[0, :3].any()
+
+
+@pytest.mark.parametrize("radius, r2factor", [("ri_rj", lambda r1, r2: r1 * r2),
+                                              ("r_star", lambda r1, r2: (r1 * r2 / (r1 + r2)) ** 2),
+                                              ("r_tilde", lambda r1, r2: (2 * r1 * r2 / (r1 + r2)) ** 2)])
+def test_rolling_stiffness_conventions(radius, r2factor):
+    r2 = 0.9 * R
+    delta = 4e-3 * R
+    rr = RollingResistance(stiffness_coefficient=2.0, coefficient=12.0, radius=radius)
+    mat = Material(rolling=rr)
+    sim = two_spheres(delta, r2=r2, material=mat, integration=Integration(local_damping=0.0, dt=1e-8))
+    omega = 1e-3
+    sim.w[0] = (0.0, 0.0, omega)        # rolling about z, perpendicular to the normal x
+    sim.run(1)
+    rstar = R * r2 / (R + r2)
+    a = math.sqrt(rstar * delta)
+    ks = 4 * mat.shear_modulus * a / (2 - mat.poisson_ratio)
+    kr = 2.0 * ks * r2factor(R, r2)
+    assert sim.hist[0, 5] == pytest.approx(-kr * omega * 1e-8, rel=1e-9)
+    assert sim.hist[0, 3] == 0.0 and sim.hist[0, 4] == 0.0
+    assert sim.pst[0] & 2 == 0
+
+
+def test_twisting_is_not_resisted():
+    mat = Material(rolling=RollingResistance())
+    sim = two_spheres(4e-3 * R, material=mat, integration=Integration(local_damping=0.0, dt=1e-8))
+    sim.w[0] = (5.0, 0.0, 0.0)          # spin about the normal
+    sim.run(1)
+    assert not sim.hist[0, 3:].any()
+
+
+@pytest.mark.parametrize("lever, length, expected", [
+    ("contact_radius", None, lambda a, rstar, mu_r: mu_r * a),
+    ("radius", None, lambda a, rstar, mu_r: mu_r * rstar),
+    ("length", 12e-6, lambda a, rstar, mu_r: 12e-6),
+])
+def test_rolling_moment_capped_at_lever_arm_times_fn(lever, length, expected):
+    mu_r = 12.0 if lever != "radius" else 0.3
+    rr = RollingResistance(coefficient=mu_r if lever != "length" else 12.0, lever_arm=lever, length=length)
+    delta = 4e-3 * R
+    sim = two_spheres(delta, material=Material(rolling=rr),
+                      integration=Integration(local_damping=0.0, dt=1e-8))
+    sim.w[0] = (0.0, 1e6, 0.0)          # one rolling increment far past the limit
+    sim.run(1)
+    rstar = R / 2
+    a = math.sqrt(rstar * delta)
+    mmax = expected(a, rstar, mu_r) * hertz_force(delta)
+    assert np.linalg.norm(sim.hist[0, 3:]) == pytest.approx(mmax, rel=1e-12)
+    assert sim.pst[0] & 2 == 2
+
+
+def test_contact_history_dropped_when_contact_opens():
+    mat = Material(rolling=RollingResistance(), friction=0.5)
+    sim = two_spheres(1e-3 * R, material=mat, integration=Integration(local_damping=0.0, dt=1e-8))
+    sim.v[0] = (0.0, 1e-3, 0.0)
+    sim.w[0] = (0.0, 0.0, 1e-2)
+    sim.run(1)
+    assert sim.hist[0].any()
+    sim.v[0] = (-5.0, 0.0, 0.0)          # pull sphere 0 away: 5e-8 m per step > the overlap
+    sim.w[0] = 0.0
+    sim.run(3)
+    assert sim.col.size == 1 and not sim.hist[0].any() and sim.pfn[0] == 0.0
+
+
+def test_torques_balance_forces():
+    """Total torque about the origin of an isolated pair: Σ x×F + T = 0 (angular momentum)."""
+    mat = Material(rolling=RollingResistance(), friction=0.3)
+    sim = two_spheres(3e-3 * R, r2=0.7 * R, material=mat, integration=Integration(local_damping=0.0, dt=1e-8))
+    sim.v[0] = (0.0, 2e-3, -1e-3)
+    sim.w[1] = (3.0, -2.0, 1.0)
+    sim.run(1)
+    x = sim.positions
+    f = sim.pf[0, :3]
+    total = np.cross(x[0], f) + np.cross(x[1], -f) + sim.pf[0, 3:6] + sim.pf[0, 6:9]
+    # positions have moved by one step since the force evaluation: use the contact-point form
+    scale = np.linalg.norm(f) * R
+    assert np.linalg.norm(total) < 1e-6 * scale
