@@ -12,8 +12,9 @@ Modes (rates are compressive strain rates ε̇_k in s-1):
 * ``stress(target, gain, max_rate)`` – ε̇_k = clip(gain·(σ_target − σ_k)/σ_target, ±max_rate)
   (a proportional servo with a gain normalised by the target, physics.md §5).
 * ``isochoric()`` – the isochoric axes share −Σ(other rates) equally, so det(h) stays constant.
-* ``deviator(q_target, gain, max_rate, p_ref)`` – ε̇_k = clip(gain·(q_target − q)/p_ref, ±max_rate) with
-  q = σ_k − mean of the other two axes; used for stress-controlled cyclic loading.
+* ``deviator(q_target, gain, max_rate, p_ref, ...)`` – ε̇_k = clip(gain·(q_target − q)/p_ref, ±max_rate) with
+  q = σ_k − mean of the other two axes, optionally capped by an inertial number; used for
+  stress-controlled cyclic loading.
 * ``inertial(inertial_number, d50, density, min_rate, max_rate, sign)`` – ε̇_k = sign·clip(I·√(p'/ρ)/d50,
   min_rate, max_rate): a strain rate that keeps the inertial number I = ε̇ d50 √(ρ/p') constant and so
   slows down as p' drops.
@@ -71,13 +72,24 @@ class AxisControl:
         return cls("isochoric")
 
     @classmethod
-    def deviator(cls, q_target: float, gain: float, max_rate: float, p_ref: float) -> "AxisControl":
-        """Servo the deviator q = σ_k − (σ_i+σ_j)/2 to ``q_target`` (Pa) with gain (s-1) normalised by ``p_ref`` (Pa)."""
+    def deviator(cls, q_target: float, gain: float, max_rate: float, p_ref: float,
+                 inertial_number: float = 0.0, d50: float = 0.0, density: float = 0.0,
+                 min_rate: float = 0.0) -> "AxisControl":
+        """Servo the deviator q = σ_k − (σ_i+σ_j)/2 to ``q_target`` (Pa) with gain (s-1) normalised by ``p_ref`` (Pa).
+
+        With ``inertial_number`` > 0 the rate is also capped at max(min_rate, I·√(p'/ρ)/d50) (s-1),
+        so the loading stays quasi-static as p' falls (``d50`` m, ``density`` kg m-3).
+        """
         o = "AxisControl.deviator"
+        inum = check_range(o, "inertial_number", inertial_number, 0.0, 1.0)
+        if inum > 0:
+            check_range(o, "d50", d50, 0.0, lo_open=True)
+            check_range(o, "density", density, 0.0, lo_open=True)
         return cls("deviator", target=check_range(o, "q_target", q_target),
                    gain=check_range(o, "gain", gain, 0.0, lo_open=True),
                    max_rate=check_range(o, "max_rate", max_rate, 0.0, lo_open=True),
-                   p_ref=check_range(o, "p_ref", p_ref, 0.0, lo_open=True))
+                   p_ref=check_range(o, "p_ref", p_ref, 0.0, lo_open=True), inertial_number=inum,
+                   d50=d50, density=density, min_rate=check_range(o, "min_rate", min_rate, 0.0))
 
     @classmethod
     def inertial(cls, inertial_number: float, d50: float, density: float, min_rate: float,
@@ -99,7 +111,8 @@ class AxisControl:
         elif self.mode == "stress":
             par[:3] = self.target, self.gain, self.max_rate
         elif self.mode == "deviator":
-            par[:4] = self.target, self.gain, self.max_rate, self.p_ref
+            cap = self.inertial_number / (self.d50 * self.density ** 0.5) if self.inertial_number > 0 else 0.0
+            par[:6] = self.target, self.gain, self.max_rate, self.p_ref, cap, self.min_rate
         elif self.mode == "inertial":
             par[:6] = (self.inertial_number * self.sign, self.d50, self.density, self.min_rate,
                        self.max_rate, 0.0)

@@ -57,7 +57,10 @@ def axis_rates(modes, par, sig, rates):
         elif m == 3:
             q = sig[k] - 0.5 * (sig[(k + 1) % 3] + sig[(k + 2) % 3])
             x = par[k, 1] * (par[k, 0] - q) / par[k, 3]
-            rates[k] = min(par[k, 2], max(-par[k, 2], x))
+            lim = par[k, 2]
+            if par[k, 4] > 0.0:  # inertial-number cap c·√p', not below min_rate
+                lim = min(lim, max(par[k, 5], par[k, 4] * math.sqrt(max(p, 0.0))))
+            rates[k] = min(lim, max(-lim, x))
         elif m == 4:
             inum = abs(par[k, 0])
             x = inum * math.sqrt(max(p, 0.0) / par[k, 2]) / par[k, 1]

@@ -1,0 +1,130 @@
+"""High-level entry points: prepare a sample, run a test, write schema-valid files.
+
+>>> from liqdem import api, presets
+>>> c = presets.case("UC3", scale="ci", seed=1)
+>>> hist = api.run_case(c, "data/ci")          # prepares or reuses data/ci/UC3.sample.nc
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from pathlib import Path
+
+import numba
+import numpy as np
+import xarray as xr
+
+from .checkpoint import load_sample, save_sample
+from .ncio import read_dataset, write_dataset
+from .presets import Case, sample_of
+from .protocols.history import remove_partial
+from .protocols.preparation import prepare
+from .protocols.undrained import run_cyclic, run_monotonic
+
+
+THREADS: int | None = None
+"""Thread count for runs; None = all numba threads from 3000 particles on, else 1."""
+
+
+def default_threads(n_particles: int) -> int:
+    """Two threads pay off from a few thousand particles on; below that one is faster."""
+    if THREADS is not None:
+        return THREADS
+    return numba.config.NUMBA_NUM_THREADS if n_particles >= 3000 else 1
+
+
+def _sample_key(c: Case) -> str:
+    return json.dumps({"material": c.to_dict()["material"], "integration": c.to_dict()["integration"],
+                       "preparation": c.to_dict()["preparation"], "seed": c.seed}, sort_keys=True)
+
+
+def sample_path(c: Case, out_dir) -> Path:
+    return Path(out_dir) / f"{sample_of(c.test_id)}.sample.nc"
+
+
+def prepare_case(c: Case, path, progress=None, reuse=True):
+    """Prepare (or reuse, if the file was made with the same configuration) the case's sample.
+
+    Returns (Simulation, attrs of the sample file).
+    """
+    path = Path(path)
+    key = _sample_key(c)
+    if reuse and path.exists():
+        sim, attrs = load_sample(path)
+        if attrs.get("preparation_key") == key:
+            return sim, attrs
+    numba.set_num_threads(default_threads(c.preparation.n_particles))
+    t0 = time.perf_counter()
+    out = prepare(c.preparation, c.material, c.integration, c.seed, progress=progress)
+    wall = time.perf_counter() - t0
+    stages = [s.as_dict() for s in out.stages]
+    attrs = {"test_id": sample_of(c.test_id), "preparation_key": key, "preparation_stages": json.dumps(stages),
+             "preparation_wall_s": wall, "preparation_converged": int(out.converged), "scale": c.scale}
+    save_sample(out.sim, path, seed=c.seed, stage="isotropic_p0", attrs=attrs)
+    # continue from the file, so a fresh and a reused sample give the same test bit for bit
+    return load_sample(path)
+
+
+def run_case(c: Case, out_dir, *, resume=False, checkpoint_every_s: float | None = 120.0,
+             progress_prepare=None, progress_test=None) -> xr.Dataset:
+    """Prepare or reuse the sample, run the test, write ``out_dir/<test_id>.nc``; returns the Dataset."""
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    out = out_dir / f"{c.test_id}.nc"
+    sim, sattrs = prepare_case(c, sample_path(c, out_dir), progress=progress_prepare)
+    numba.set_num_threads(default_threads(sim.n_particles))
+    e0 = float(sattrs["void_ratio"])
+    t0 = time.perf_counter()
+    common = dict(checkpoint_to=out, checkpoint_every_s=checkpoint_every_s, resume=resume, seed=c.seed)
+    if c.cyclic is not None:
+        sim, rec, state = run_cyclic(sim, c.cyclic, progress=progress_test, **common)
+        table = {k: state[k] for k in ("cycle_number", "axial_strain_max", "axial_strain_min",
+                                       "double_amplitude_strain")}
+        extra = {"initial_liquefaction_cycle": int(state["initial_liquefaction_cycle"]),
+                 "liquefaction_cycle_ru": int(state["liquefaction_cycle_ru"]),
+                 "liquefaction_cycle_da": int(state["liquefaction_cycle_da"]),
+                 "liquefaction_criterion": c.cyclic.criterion, "q_amplitude": c.cyclic.q_amplitude}
+    else:
+        sim, rec, state = run_monotonic(sim, c.monotonic, progress=progress_test, **common)
+        table = None
+        extra = {"liquefaction_criterion": f"p' < {c.monotonic.p_liquefied:g} Pa (the test stops)"}
+    wall = time.perf_counter() - t0
+    rr = c.material.rolling
+    attrs = {"test_id": c.test_id, "protocol": c.protocol, "scale": c.scale,
+             "n_particles": int(sim.n_particles), "seed": int(c.seed), "void_ratio_before_shear": e0,
+             "rolling_lever_arm": rr.lever_arm if rr else "none", "p0": float(state["p0"]),
+             "end_reason": state["end"], "test_wall_s": wall,
+             "preparation_wall_s": float(sattrs.get("preparation_wall_s", 0.0)),
+             "preparation_stages": sattrs.get("preparation_stages", "[]"),
+             "threads": int(numba.get_num_threads()), "numba_threading_layer": str(numba.config.THREADING_LAYER),
+             "config": json.dumps(c.to_dict(), sort_keys=True), **extra}
+    if c.cyclic is None:
+        attrs["initial_liquefaction_cycle"] = -1
+    ds = rec.dataset(float(state["p0"]), attrs, table)
+    written = write_dataset(ds, out, "history")
+    remove_partial(out)
+    return written
+
+
+def open_history(path) -> xr.Dataset:
+    """Open and validate a test history file."""
+    return read_dataset(path, "history")
+
+
+def summary(ds: xr.Dataset) -> dict:
+    """Key results of a history Dataset (SI units)."""
+    q = ds["q"].values
+    p = ds["p"].values
+    out = {"test_id": ds.attrs.get("test_id"), "n_particles": ds.attrs.get("n_particles"),
+           "void_ratio_before_shear": ds.attrs.get("void_ratio_before_shear"),
+           "records": int(q.size), "q_peak": float(q.max()), "p_final": float(p[-1]),
+           "q_final": float(q[-1]), "axial_strain_final": float(ds["axial_strain"].values[-1]),
+           "end_reason": ds.attrs.get("end_reason", "")}
+    ipk = int(np.argmax(q))
+    after = q[ipk:]
+    out["q_min_after_peak"] = float(after.min())
+    if ds.attrs.get("protocol") == "cyclic":
+        out["initial_liquefaction_cycle"] = int(ds.attrs["initial_liquefaction_cycle"])
+        out["cycles"] = int(ds["cycle"].values.max())
+    return out

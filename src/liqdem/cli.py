@@ -1,0 +1,242 @@
+"""Command-line interface: ``liqdem prepare | run | info | validate``.
+
+Run ``liqdem COMMAND --help`` for the options of each command.  Errors in the input
+give one line on stderr and exit status 2; a numerical blow-up exits with 3.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+EPILOG = """examples:
+  liqdem prepare UC3 --scale ci --seed 1 --out data/ci/UC3.sample.nc
+  liqdem run UC3 --scale ci --out data/ci          # writes data/ci/UC3.nc
+  liqdem run all --scale quick --out data/quick    # UC1, UC2, UC3 and UC1-cyclic
+  liqdem run UC1-cyclic --q-amp 50 --max-cycles 20 --out data/mine
+  liqdem info data/ci/UC3.nc
+  liqdem validate data/ci/UC3.nc
+"""
+
+
+def _common(p):
+    p.add_argument("--scale", default="quick", choices=("paper", "quick", "ci"),
+                   help="sample size: paper = 13528 particles, quick = 4000, ci = 1000 (default: quick)")
+    p.add_argument("--seed", type=int, default=1, help="seed of the random cloud (default: 1)")
+    p.add_argument("--mu-prep", type=float, default=None, metavar="VALUE",
+                   help="friction during the compression to 20 kPa (default: the test's preset)")
+    p.add_argument("--p0", type=float, default=None, metavar="KPA",
+                   help="confining pressure before shear in kPa (default: 100)")
+    p.add_argument("--lever-arm", default=None, choices=("contact_radius", "radius", "length"),
+                   help="reading of the rolling limit M_max = L_r F_n: mu_r*a, mu_r*R*, or 12 um "
+                        "(default: contact_radius)")
+    p.add_argument("--threads", type=int, default=None,
+                   help="numba threads (default: NUMBA_NUM_THREADS, but 1 below 3000 particles)")
+    p.add_argument("--quiet", action="store_true", help="no progress bars")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    ap = argparse.ArgumentParser(prog="liqdem", description="Static and dynamic liquefaction in 3-D DEM: "
+                                 "prepare samples, run the paper's undrained tests, inspect the NetCDF outputs.",
+                                 epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = ap.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    p = sub.add_parser("prepare", help="prepare a sample (radius expansion, 20 kPa, 100 kPa)",
+                       description="Prepare the sample of UC1, UC2 or UC3 as in §2 of the paper and write it "
+                                   "as a sample NetCDF file (complete state, restartable).")
+    p.add_argument("test", choices=("UC1", "UC2", "UC3"), help="which sample (sets mu_prep)")
+    p.add_argument("--out", required=True, type=Path, help="output sample file (.nc)")
+    _common(p)
+    p = sub.add_parser("run", help="run a test (prepares or reuses its sample)",
+                       description="Run UC1, UC2, UC3 (undrained monotonic compression), UC1-cyclic "
+                                   "(stress-controlled cyclic) or all of them; writes DIR/<test>.nc.")
+    p.add_argument("test", choices=("UC1", "UC2", "UC3", "UC1-cyclic", "all"), help="which test")
+    p.add_argument("--out", required=True, type=Path, help="output directory")
+    p.add_argument("--q-amp", type=float, default=None, metavar="KPA",
+                   help="cyclic deviator amplitude in kPa (UC1-cyclic; default: 60)")
+    p.add_argument("--max-cycles", type=int, default=None, metavar="N", help="cycle limit (UC1-cyclic; default: 30)")
+    p.add_argument("--axial-strain-max", type=float, default=None, metavar="FRACTION",
+                   help="end of the monotonic tests as axial strain (default: 0.20)")
+    p.add_argument("--resume", action="store_true",
+                   help="continue from DIR/<test>.nc.ckpt.nc if a killed run left one")
+    p.add_argument("--force", action="store_true", help="rerun even if DIR/<test>.nc exists and is valid")
+    p.add_argument("--checkpoint-every", type=float, default=120.0, metavar="SECONDS",
+                   help="wall-clock seconds between checkpoints (default: 120)")
+    _common(p)
+    p = sub.add_parser("info", help="summarise a liqdem NetCDF file")
+    p.add_argument("file", type=Path)
+    p = sub.add_parser("validate", help="check a file against the schema in data_schema/")
+    p.add_argument("file", type=Path)
+    return ap
+
+
+def _bar(quiet, total, desc, unit):
+    if quiet:
+        return None
+    from tqdm import tqdm
+    return tqdm(total=total, desc=desc, unit=unit, leave=True, dynamic_ncols=True, file=sys.stderr)
+
+
+def _case(args, test):
+    from .presets import case
+    kw = dict(mu_prep=args.mu_prep, p0=None if args.p0 is None else args.p0 * 1e3)
+    if args.lever_arm:
+        kw["lever_arm"] = args.lever_arm
+    if getattr(args, "q_amp", None) is not None:
+        kw["q_amp"] = args.q_amp * 1e3
+    if getattr(args, "max_cycles", None) is not None:
+        kw["max_cycles"] = args.max_cycles
+    if getattr(args, "axial_strain_max", None) is not None:
+        kw["axial_strain_max"] = args.axial_strain_max
+    return case(test, args.scale, args.seed, **kw)
+
+
+def _prep_progress(quiet, label):
+    bar = _bar(quiet, None, f"{label} preparation", "step")
+    if bar is None:
+        return None, None
+    state = {"stage": None}
+
+    def cb(stage, steps, m):
+        if stage != state["stage"]:
+            state["stage"] = stage
+            bar.set_description(f"{label} {stage}")
+        bar.n = steps
+        bar.set_postfix_str(f"p'={m.p / 1e3:.1f} kPa e={m.void_ratio:.3f}", refresh=False)
+        bar.refresh()
+    return cb, bar
+
+
+def _cmd_prepare(args):
+    from .api import prepare_case
+    c = _case(args, args.test)
+    cb, bar = _prep_progress(args.quiet, args.test)
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    sim, attrs = prepare_case(c, args.out, progress=cb, reuse=False)
+    if bar:
+        bar.close()
+    print(f"{args.test}: {sim.n_particles} particles, void ratio {attrs['void_ratio']:.4f}, "
+          f"p' = {attrs['p'] / 1e3:.2f} kPa -> {args.out}")
+    return 0
+
+
+def _cmd_run(args):
+    from .api import run_case, summary
+    from .ncio import read_dataset
+    from .presets import TESTS
+    tests = TESTS if args.test == "all" else (args.test,)
+    for t in tests:
+        c = _case(args, t)
+        out = args.out / f"{t}.nc"
+        if out.exists() and not args.force and not args.resume:
+            try:
+                ds = read_dataset(out, "history")
+                if ds.attrs.get("config") == json.dumps(c.to_dict(), sort_keys=True):
+                    print(f"{t}: up to date ({out}); --force reruns it")
+                    continue
+            except Exception:
+                pass
+        cb, pbar = _prep_progress(args.quiet, t)
+        if c.cyclic is not None:
+            bar = _bar(args.quiet, c.cyclic.max_cycles, f"{t} cycles", "cycle")
+
+            def prog(cycle, m, bar=bar):
+                if bar:
+                    bar.n = cycle - 1
+                    bar.set_postfix_str(f"p'={m.p / 1e3:.1f} kPa q={m.q / 1e3:.1f} kPa ea={m.axial_strain:.4f}",
+                                        refresh=False)
+                    bar.refresh()
+        else:
+            bar = _bar(args.quiet, 100, f"{t} shear", "%")
+
+            def prog(frac, m, bar=bar):
+                if bar:
+                    bar.n = int(100 * frac)
+                    bar.set_postfix_str(f"p'={m.p / 1e3:.1f} kPa q={m.q / 1e3:.1f} kPa", refresh=False)
+                    bar.refresh()
+        ds = run_case(c, args.out, resume=args.resume, checkpoint_every_s=args.checkpoint_every,
+                      progress_prepare=cb, progress_test=prog)
+        for b in (pbar, bar):
+            if b:
+                b.close()
+        s = summary(ds)
+        print(f"{t}: e0 = {s['void_ratio_before_shear']:.4f}, q_peak = {s['q_peak'] / 1e3:.1f} kPa, "
+              f"final p' = {s['p_final'] / 1e3:.1f} kPa ({s['end_reason']}) -> {out}")
+    return 0
+
+
+def _cmd_info(args):
+    from .schema import open_checked
+    ds, problems = open_checked(args.file)
+    if ds is None:
+        print(f"{args.file}: {problems[0] if problems else 'cannot be read'}", file=sys.stderr)
+        return 2
+    kind = ds.attrs.get("kind", "?")
+    print(f"{args.file}: liqdem {kind} file, schema {ds.attrs.get('schema_version')}, "
+          f"{ds.attrs.get('n_particles')} particles, seed {ds.attrs.get('seed')}, "
+          f"created {ds.attrs.get('created')}, commit {ds.attrs.get('git_commit')}")
+    if kind == "history":
+        from .api import summary
+        s = summary(ds)
+        print(f"  test {s['test_id']} ({ds.attrs.get('protocol')}, scale {ds.attrs.get('scale')}), "
+              f"{s['records']} records, void ratio before shear {s['void_ratio_before_shear']:.4f}")
+        print(f"  peak q {s['q_peak'] / 1e3:.2f} kPa, min q after peak {s['q_min_after_peak'] / 1e3:.2f} kPa, "
+              f"final p' {s['p_final'] / 1e3:.2f} kPa, final axial strain {s['axial_strain_final']:.4f}")
+        if "initial_liquefaction_cycle" in s:
+            print(f"  cycles {s['cycles']}, initial liquefaction in cycle {s['initial_liquefaction_cycle']} "
+                  f"({ds.attrs.get('liquefaction_criterion')})")
+        print(f"  ended by: {s['end_reason']}; wall time {ds.attrs.get('test_wall_s', float('nan')):.0f} s")
+    elif kind == "sample":
+        print(f"  stage {ds.attrs.get('stage')}, void ratio {ds.attrs.get('void_ratio'):.4f}, "
+              f"p' {ds.attrs.get('p') / 1e3:.2f} kPa, {ds.sizes.get('pair', 0)} neighbour pairs")
+    if problems:
+        print(f"  {len(problems)} schema violation(s); run 'liqdem validate {args.file}'")
+    return 0
+
+
+def _cmd_validate(args):
+    from .schema import validate_file
+    problems = validate_file(args.file)
+    if problems:
+        for p in problems:
+            print(f"{args.file}: {p}", file=sys.stderr)
+        return 1
+    print(f"{args.file}: valid")
+    return 0
+
+
+def main(argv=None) -> int:
+    args = build_parser().parse_args(argv)
+    import numba
+    from .params import ParameterError
+    from .schema import SchemaError
+    from .simulation import NumericalInstability
+    if getattr(args, "threads", None):
+        if args.threads < 1 or args.threads > numba.config.NUMBA_NUM_THREADS:
+            print(f"liqdem: --threads must be in [1, {numba.config.NUMBA_NUM_THREADS}]", file=sys.stderr)
+            return 2
+        from . import api
+        api.THREADS = args.threads
+    if getattr(args, "p0", None) is not None and not args.p0 > 0:
+        print(f"liqdem: --p0 must be > 0 kPa, got {args.p0}", file=sys.stderr)
+        return 2
+    try:
+        return {"prepare": _cmd_prepare, "run": _cmd_run, "info": _cmd_info,
+                "validate": _cmd_validate}[args.command](args)
+    except (ParameterError, SchemaError) as exc:
+        print(f"liqdem: {exc}", file=sys.stderr)
+        return 2
+    except FileNotFoundError as exc:
+        print(f"liqdem: file not found: {exc.filename or exc}", file=sys.stderr)
+        return 2
+    except NumericalInstability as exc:
+        print(f"liqdem: numerical instability, nothing written: {exc}", file=sys.stderr)
+        return 3
+    except KeyboardInterrupt:
+        print("liqdem: interrupted; rerun with --resume to continue from the last checkpoint", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,280 @@
+"""Undrained (constant-volume) triaxial tests: monotonic compression and stress-controlled cyclic loading.
+
+Both keep the cell volume constant with equal lateral strains (isochoric x, y) and drive
+the axial axis z:
+
+* monotonic – a compressive strain rate with a constant inertial number
+  I = ε̇·d50·√(ρ/p') (so it slows down as p' falls, clamped to [min_rate, max_rate]),
+  up to ``axial_strain_max`` or until p' < ``p_liquefied``;
+* cyclic – a deviator servo whose target switches between +q_amp and −q_amp each time
+  the current one is reached (square-wave control with an ``overshoot`` so the switch
+  happens at a finite rate), the rate capped by the inertial number.  Cycle 1 starts with
+  the first compression; a cycle is a compression and an extension half.  Initial
+  liquefaction is the first cycle in which r_u ≥ ``ru_liquefied`` or DA ≥ ``da_liquefied``.
+
+Decisions (records, snapshots, control switches, checkpoints) are taken at absolute step
+multiples of ``check_every`` or at a stop condition met inside the stepper, so a resumed
+run equals an uninterrupted one.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..control import AxisControl, CellControl
+from ..params import ParameterError, check_range
+from .history import Recorder, load_partial, remove_partial, save_partial
+
+
+@dataclass(frozen=True)
+class MonotonicConfig:
+    """Strain-controlled undrained compression (SI units)."""
+
+    axial_strain_max: float = 0.20
+    """Stop at this compressive (logarithmic) axial strain (1); γ = 1.5·ε_a at constant volume."""
+    inertial_number: float = 1e-3
+    """Target inertial number of the axial strain rate (1)."""
+    min_rate: float = 1.0
+    """Lowest axial strain rate (s-1), reached when p' is small."""
+    max_rate: float = 50.0
+    """Highest axial strain rate (s-1)."""
+    p_liquefied: float = 1e3
+    """The test stops as liquefied when p' falls below this (Pa)."""
+    record_strain: float = 1e-3
+    """Record when the axial strain has advanced this much since the last record (1)."""
+    snapshot_shear_strains: tuple = (0.0, 0.01, 0.02, 0.05, 0.1, 0.2, 0.3)
+    """Shear strains γ at which every contact force is stored (1)."""
+    check_every: int = 100
+    """Steps between decisions."""
+
+    def __post_init__(self):
+        o = "MonotonicConfig"
+        check_range(o, "axial_strain_max", self.axial_strain_max, 0.0, 0.6, lo_open=True)
+        check_range(o, "inertial_number", self.inertial_number, 0.0, 0.1, lo_open=True)
+        check_range(o, "min_rate", self.min_rate, 0.0, lo_open=True)
+        check_range(o, "max_rate", self.max_rate, self.min_rate)
+        check_range(o, "p_liquefied", self.p_liquefied, 0.0)
+        check_range(o, "record_strain", self.record_strain, 0.0, lo_open=True)
+        if int(self.check_every) != self.check_every or self.check_every < 1:
+            raise ParameterError(f"{o}.check_every = {self.check_every!r} must be an integer ≥ 1")
+
+    def replace(self, **kw) -> "MonotonicConfig":
+        return dataclasses.replace(self, **kw)
+
+
+@dataclass(frozen=True)
+class CyclicConfig:
+    """Stress-controlled undrained cyclic loading (SI units)."""
+
+    q_amplitude: float = 60e3
+    """Deviator amplitude (Pa): q between +q_amplitude and −q_amplitude (CSR = q_amp/(2p'0))."""
+    overshoot: float = 0.25
+    """The servo aims at (1 + overshoot)·q_amp and switches when q_amp is reached (1)."""
+    gain: float = 50.0
+    """Deviator servo gain (s-1), normalised by p'0."""
+    inertial_number: float = 1e-3
+    """Cap on the axial strain rate through I (1)."""
+    min_rate: float = 0.5
+    """The rate cap never falls below this (s-1)."""
+    max_rate: float = 50.0
+    """Highest axial strain rate (s-1)."""
+    max_cycles: int = 30
+    """Stop after this many cycles."""
+    extra_cycles: int = 2
+    """Cycles run after the one of initial liquefaction."""
+    ru_liquefied: float = 0.95
+    """Initial liquefaction when r_u = Δu/p'0 reaches this (1) ..."""
+    da_liquefied: float = 0.05
+    """... or the double-amplitude axial strain of a cycle reaches this (1)."""
+    axial_strain_limit: float = 0.25
+    """Stop when |ε_a| exceeds this (1)."""
+    check_every: int = 100
+    """Steps between decisions (and records)."""
+    snapshot_every_reversal: bool = True
+    """Store every contact force at each load reversal (q = ±q_amp)."""
+
+    def __post_init__(self):
+        o = "CyclicConfig"
+        check_range(o, "q_amplitude", self.q_amplitude, 0.0, lo_open=True)
+        check_range(o, "overshoot", self.overshoot, 0.0, 2.0, lo_open=True)
+        check_range(o, "gain", self.gain, 0.0, lo_open=True)
+        check_range(o, "inertial_number", self.inertial_number, 0.0, 0.1)
+        check_range(o, "min_rate", self.min_rate, 0.0)
+        check_range(o, "max_rate", self.max_rate, 0.0, lo_open=True)
+        for name in ("max_cycles", "check_every"):
+            v = getattr(self, name)
+            if int(v) != v or v < 1:
+                raise ParameterError(f"{o}.{name} = {v!r} must be an integer ≥ 1")
+        if int(self.extra_cycles) != self.extra_cycles or self.extra_cycles < 0:
+            raise ParameterError(f"{o}.extra_cycles = {self.extra_cycles!r} must be an integer ≥ 0")
+        check_range(o, "ru_liquefied", self.ru_liquefied, 0.0, 1.0, lo_open=True)
+        check_range(o, "da_liquefied", self.da_liquefied, 0.0, lo_open=True)
+        check_range(o, "axial_strain_limit", self.axial_strain_limit, 0.0, lo_open=True)
+
+    @property
+    def criterion(self) -> str:
+        return (f"first cycle with r_u >= {self.ru_liquefied:g} (p' <= {1 - self.ru_liquefied:g} p'0) "
+                f"or double-amplitude axial strain DA >= {self.da_liquefied:g}")
+
+    def replace(self, **kw) -> "CyclicConfig":
+        return dataclasses.replace(self, **kw)
+
+
+def _d50(sim) -> float:
+    return 2.0 * float(np.median(sim.radius))
+
+
+def _rho(sim) -> float:
+    return sim.material.density * sim.integration.density_scale
+
+
+def _advance_to_check(sim, check_every, stop=None) -> bool:
+    return sim.run(check_every - sim.step % check_every, stop=stop)
+
+
+class _Checkpointer:
+    def __init__(self, out, every_s, seed):
+        self.out, self.every_s, self.seed = out, every_s, seed
+        self.last = time.monotonic()
+
+    def maybe(self, sim, rec, state, force=False):
+        if self.out is None or self.every_s is None:
+            return
+        if force or time.monotonic() - self.last >= self.every_s:
+            save_partial(self.out, sim, rec, state, self.seed)
+            self.last = time.monotonic()
+
+
+def run_monotonic(sim, cfg: MonotonicConfig, *, checkpoint_to=None, checkpoint_every_s=None, resume=False,
+                  seed=-1, progress=None):
+    """Run the monotonic test on a prepared ``sim``; returns (recorder, p0, state).
+
+    ``checkpoint_to`` is the final output path (checkpoints sit beside it); with ``resume``
+    an existing checkpoint pair is continued.  ``progress(fraction, measurements)`` is optional.
+    """
+    restored = load_partial(checkpoint_to) if (resume and checkpoint_to) else None
+    if restored:
+        sim, rec, state = restored
+    else:
+        sim.reset_strain_origin()
+        sim.control = CellControl.undrained(AxisControl.inertial(
+            cfg.inertial_number, _d50(sim), _rho(sim), cfg.min_rate, cfg.max_rate))
+        rec = Recorder()
+        m = sim.measure()
+        rec.record(m)
+        state = {"p0": m.p, "last_ea": 0.0, "next_snap": 0, "end": ""}
+        state["next_snap"] = _snap(sim, rec, m, cfg.snapshot_shear_strains, 0)
+    ck = _Checkpointer(checkpoint_to, checkpoint_every_s, seed)
+    while not state["end"]:
+        stopped = _advance_to_check(sim, cfg.check_every, ("axial_strain_above", cfg.axial_strain_max))
+        m = sim.measure()
+        liquefied = m.p < cfg.p_liquefied
+        if stopped or liquefied or m.axial_strain - state["last_ea"] >= cfg.record_strain:
+            rec.record(m)
+            state["last_ea"] = m.axial_strain
+            state["next_snap"] = _snap(sim, rec, m, cfg.snapshot_shear_strains, state["next_snap"])
+        if stopped:
+            state["end"] = "axial_strain_max"
+        elif liquefied:
+            state["end"] = "liquefied"
+            if rec.snap_records[-1:] != [len(rec) - 1]:
+                rec.snapshot(sim)
+        if progress is not None:
+            progress(min(1.0, m.axial_strain / cfg.axial_strain_max), m)
+        ck.maybe(sim, rec, state)
+    return sim, rec, state
+
+
+def _snap(sim, rec, m, gammas, nxt):
+    while nxt < len(gammas) and m.shear_strain >= gammas[nxt] - 1e-12:
+        if rec.snap_records[-1:] != [len(rec) - 1]:
+            rec.snapshot(sim)
+        nxt += 1
+    return nxt
+
+
+def _cyclic_control(sim, cfg: CyclicConfig, sign: int, p0: float) -> CellControl:
+    return CellControl.undrained(AxisControl.deviator(
+        sign * cfg.q_amplitude * (1.0 + cfg.overshoot), cfg.gain, cfg.max_rate, p0,
+        cfg.inertial_number, _d50(sim), _rho(sim), cfg.min_rate))
+
+
+def run_cyclic(sim, cfg: CyclicConfig, *, checkpoint_to=None, checkpoint_every_s=None, resume=False,
+               seed=-1, progress=None):
+    """Run the stress-controlled cyclic test; returns (sim, recorder, state).
+
+    ``state`` holds the per-cycle table (``cycle_number``, ``axial_strain_max``, ``axial_strain_min``,
+    ``double_amplitude_strain``) and ``initial_liquefaction_cycle`` (−1 if none).
+    """
+    restored = load_partial(checkpoint_to) if (resume and checkpoint_to) else None
+    if restored:
+        sim, rec, state = restored
+    else:
+        sim.reset_strain_origin()
+        rec = Recorder(extra=("cycle", "q_target"))
+        m = sim.measure()
+        state = {"p0": m.p, "sign": 1, "cycle": 1, "ea_max": 0.0, "ea_min": 0.0, "p_min": m.p,
+                 "cycle_number": [], "axial_strain_max": [], "axial_strain_min": [],
+                 "double_amplitude_strain": [], "min_p": [], "initial_liquefaction_cycle": -1,
+                 "liquefaction_cycle_ru": -1, "liquefaction_cycle_da": -1, "end": ""}
+        rec.record(m, cycle=1, q_target=cfg.q_amplitude)
+        rec.snapshot(sim)
+        sim.control = _cyclic_control(sim, cfg, 1, m.p)
+    ck = _Checkpointer(checkpoint_to, checkpoint_every_s, seed)
+    p0 = state["p0"]
+    while not state["end"]:
+        sign = state["sign"]
+        stop = ("q_above", cfg.q_amplitude) if sign > 0 else ("q_below", -cfg.q_amplitude)
+        reached = _advance_to_check(sim, cfg.check_every, stop)
+        m = sim.measure()
+        rec.record(m, cycle=state["cycle"], q_target=sign * cfg.q_amplitude)
+        state["ea_max"] = max(state["ea_max"], m.axial_strain)
+        state["ea_min"] = min(state["ea_min"], m.axial_strain)
+        state["p_min"] = min(state["p_min"], m.p)
+        if reached and cfg.snapshot_every_reversal:
+            rec.snapshot(sim)
+        if abs(m.axial_strain) > cfg.axial_strain_limit:
+            _close_cycle(state, cfg, p0)
+            state["end"] = "axial_strain_limit"
+        elif reached and sign > 0:
+            state["sign"] = -1
+            sim.control = _cyclic_control(sim, cfg, -1, p0)
+        elif reached:
+            _close_cycle(state, cfg, p0)
+            liq = state["initial_liquefaction_cycle"]
+            if liq > 0 and state["cycle"] >= liq + cfg.extra_cycles:
+                state["end"] = "liquefied"
+            elif state["cycle"] >= cfg.max_cycles:
+                state["end"] = "max_cycles"
+            else:
+                state["cycle"] += 1
+                state["sign"] = 1
+                state["ea_max"] = state["ea_min"] = m.axial_strain
+                state["p_min"] = m.p
+                sim.control = _cyclic_control(sim, cfg, 1, p0)
+        if progress is not None:
+            progress(state["cycle"], m)
+        ck.maybe(sim, rec, state)
+    return sim, rec, state
+
+
+def _close_cycle(state, cfg: CyclicConfig, p0: float):
+    c = state["cycle"]
+    da = state["ea_max"] - state["ea_min"]
+    state["cycle_number"].append(c)
+    state["axial_strain_max"].append(state["ea_max"])
+    state["axial_strain_min"].append(state["ea_min"])
+    state["double_amplitude_strain"].append(da)
+    state["min_p"].append(state["p_min"])
+    # r_u ≥ ru  ⇔  p' ≤ (1 − ru)·p'0 at q = 0 crossings; with the cell pressure constant, Δu = Δq/3 − Δp'
+    if state["liquefaction_cycle_ru"] < 0 and state["p_min"] <= (1.0 - cfg.ru_liquefied) * p0:
+        state["liquefaction_cycle_ru"] = c
+    if state["liquefaction_cycle_da"] < 0 and da >= cfg.da_liquefied:
+        state["liquefaction_cycle_da"] = c
+    if state["initial_liquefaction_cycle"] < 0 and (state["liquefaction_cycle_ru"] > 0
+                                                    or state["liquefaction_cycle_da"] > 0):
+        state["initial_liquefaction_cycle"] = c
