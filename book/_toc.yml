@@ -1,12 +1,11 @@
 # Table of contents (jupyter-book 1.x, sphinx-external-toc format).
 format: jb-book
 root: intro
-# Chapters to come, in this order (each a MyST markdown notebook in book/):
-# chapters:
-#   - file: model           # the DEM model: contact law, integration, units
-#   - file: preparation     # specimen generation and isotropic consolidation
-#   - file: undrained       # monotonic undrained (constant-volume) triaxial tests
-#   - file: cyclic          # cyclic undrained tests and the onset of liquefaction
-#   - file: micromechanics  # coordination number, fabric, contact forces
-#   - file: status          # what is reproduced, what is not, and open issues
-#   - file: data            # the NetCDF outputs and their schema
+chapters:
+  - file: model           # the DEM model: contact law, damping, cell control, Table 1, rolling resistance
+  - file: preparation     # specimen generation and isotropic consolidation
+  - file: undrained       # monotonic undrained (constant-volume) triaxial tests: Figs. 3 and 4
+  - file: cyclic          # cyclic undrained test and the onset of liquefaction: Figs. 5 and 6
+  - file: micromechanics  # mean vs COV (Fig. 7), force distributions, coordination
+  - file: status          # every claim: reproduced, partly, not reproduced
+  - file: data            # the NetCDF outputs and their schema

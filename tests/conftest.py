@@ -6,6 +6,12 @@ import numba  # noqa: E402
 import pytest  # noqa: E402
 
 
+@pytest.fixture(autouse=True)
+def one_thread():
+    """Tests run single-threaded (small systems); the thread-count test sets 2 itself."""
+    numba.set_num_threads(1)
+
+
 @pytest.fixture(scope="session")
 def dense_sample():
     """A small packing prepared by the paper's protocol (μ_prep = 0.12, 20 → 100 kPa), N = 400.

@@ -97,15 +97,23 @@ def kinetic_energy(sim) -> float:
 
 
 def elastic_energy(sim) -> float:
-    """Hertz normal elastic energy Σ (8/15)·E*·√R*·δ^{5/2} plus shear springs Σ |F_s|²/(2k_s) (J)."""
-    c = contact_arrays(sim)
-    ri, rj = sim.radius[c["i"]], sim.radius[c["j"]]
-    rstar = ri * rj / (ri + rj)
-    delta = ri + rj - np.linalg.norm(c["branch"], axis=1)
+    """Hertz normal elastic energy Σ (8/15)·E*·√R*·δ^{5/2} at the current positions plus the shear
+    springs Σ |F_s|²/(2k_s) of the stored history (J)."""
+    sim.refresh_forces()
+    i = np.repeat(np.arange(sim.n_particles), np.diff(sim.rowptr))
+    j = sim.col.astype(np.int64)
+    ds = sim.s[j] - sim.s[i]
+    ds -= np.rint(ds)
+    dist = np.linalg.norm(ds @ sim.h.T, axis=1)
+    ri, rj = sim.radius[i], sim.radius[j]
+    delta = ri + rj - dist
+    on = delta > 0
+    rstar = (ri * rj / (ri + rj))[on]
+    delta = delta[on]
     m = sim.material
     un = (8.0 / 15.0) * m.effective_modulus * np.sqrt(rstar) * delta ** 2.5
     ks = 4.0 * m.shear_modulus * np.sqrt(rstar * delta) / (2.0 - m.poisson_ratio)
-    us = np.sum(c["ft"] ** 2, axis=1) / (2.0 * ks)
+    us = np.sum(sim.hist[on, :3] ** 2, axis=1) / (2.0 * ks)
     return float(un.sum() + us.sum())
 
 

@@ -18,7 +18,7 @@ from liqdem.simulation import Simulation
 
 def _collide(v_rel, dt, r2=R, rolling=None, friction=0.0):
     mat = Material(rolling=rolling, friction=friction)
-    sim = two_spheres(-0.02 * R, r2=r2, material=mat, integration=Integration(local_damping=0.0, dt=dt))
+    sim = two_spheres(-0.002 * R, r2=r2, material=mat, integration=Integration(local_damping=0.0, dt=dt))
     m1, m2 = sim.mass
     sim.v[0] = (v_rel * m2 / (m1 + m2), 0.0, 0.0)
     sim.v[1] = (-v_rel * m1 / (m1 + m2), 0.0, 0.0)
@@ -53,27 +53,38 @@ def test_head_on_collision_duration_and_restitution(r2):
 
 
 def _gas(dt, steps, seed=3):
+    """A frictionless, undamped granular gas: 150 spheres at solid fraction 0.3, speeds ~1 m/s."""
     rng = np.random.default_rng(seed)
     radii = R * (0.8 + 0.4 * rng.random(150))
-    pos, cell = random_cloud(radii, 0.45, seed, shrink=1.0)
+    pos, cell = random_cloud(radii, 0.30, seed, shrink=1.0)
     sim = Simulation.from_packing(pos, radii, cell, Material(rolling=None, friction=0.0),
                                   Integration(local_damping=0.0, dt=dt), FREE)
-    sim.v[:] = rng.normal(0.0, 0.2, (150, 3))
+    sim.v[:] = rng.normal(0.0, 1.0, (150, 3))
     sim.v -= sim.v.mean(axis=0)
-    e0 = kinetic_energy(sim)
-    errs = []
-    for _ in range(20):
-        sim.run(steps // 20)
-        errs.append(kinetic_energy(sim) + elastic_energy(sim) - e0)
-    return np.max(np.abs(errs)) / e0, sim
+    def energy():
+        # leapfrog: x_n with v_n = (v_{n-1/2} + v_{n+1/2})/2, so the total is evaluated at one instant
+        u = elastic_energy(sim)
+        vb, wb = sim.v.copy(), sim.w.copy()
+        sim.run(1)
+        v = 0.5 * (vb + sim.v)
+        w = 0.5 * (wb + sim.w)
+        return u + 0.5 * np.sum(sim.mass * np.sum(v * v, 1)) + 0.5 * np.sum(sim.inertia * np.sum(w * w, 1))
+
+    e0 = energy()
+    errs, contacts = [], 0
+    for _ in range(100):
+        sim.run(steps // 100 - 1)
+        contacts = max(contacts, sim.measure().n_contacts)
+        errs.append(energy() - e0)
+    return np.max(np.abs(errs)) / e0, contacts
 
 
 def test_energy_conserved_without_damping_or_friction():
-    err1, sim = _gas(4e-9, 4000)
-    err2, _ = _gas(2e-9, 8000)
-    assert sim.measure().n_contacts > 0
-    assert err1 < 2e-3
-    assert err2 < 0.45 * err1     # the error falls with the step (second order: ×1/4)
+    err1, contacts = _gas(1e-8, 20000)
+    err2, _ = _gas(5e-9, 40000)
+    assert contacts > 0            # collisions happened
+    assert err1 < 1e-4
+    assert err2 < 0.35 * err1      # second order: halving the step divides the error by ~4
 
 
 def test_affine_cell_motion_without_contacts_gives_zero_stress():
@@ -83,14 +94,14 @@ def test_affine_cell_motion_without_contacts_gives_zero_stress():
     sim = Simulation.from_packing(pos, radii, cell, Material(), Integration(dt=1e-8),
                                   CellControl(AxisControl.strain_rate(-40.0), AxisControl.strain_rate(-40.0),
                                               AxisControl.strain_rate(80.0)))
-    x0 = sim.positions.copy()
+    s0 = sim.s.copy()
     sim.run(2000)
     m = sim.measure()
     assert m.n_contacts == 0
     assert not m.stress.any() and not m.kinetic_stress.any()
     assert not sim.v.any()                     # particles only ride the affine field
-    s_expected = (x0 @ np.linalg.inv(cell).T)
-    assert np.array_equal(sim.s, s_expected)   # fractional positions untouched
+    assert np.array_equal(sim.s, s0)           # fractional positions untouched
+    assert sim.strain[2] == pytest.approx(80.0 * sim.time, rel=1e-9)
 
 
 def test_isochoric_control_keeps_volume(sample):

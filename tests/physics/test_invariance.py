@@ -54,9 +54,10 @@ def test_translation_changes_no_force(sample):
     sig_a = stress_tensor(sample, ca)
     assert np.abs(ca["ft"]).max() > 0.0           # the prepared sample carries shear history
     shift = np.array([0.37, 0.11, 0.73])
+    builds = sample.n_rebuilds
     sample.s += shift                              # the list is rebuilt (history carried by (i, j))
     sample.refresh_forces()
-    assert not np.array_equal(sample.s, ca["branch"])
+    assert sample.n_rebuilds == builds + 1
     cb = contact_arrays(sample)
     keys, ka, kb = _assert_same_contacts(ca, cb, 1e-9)
     ia = [ka[k] for k in keys]
@@ -96,10 +97,11 @@ def test_rotation_rotates_forces_and_stress(sample):
     sig_a = stress_tensor(a, ca)
     sig_b = stress_tensor(b, cb)
     np.testing.assert_allclose(sig_b, Q @ sig_a @ Q.T, rtol=0, atol=1e-9 * np.linalg.norm(sig_a))
-    # the invariants of the stress agree as well
+    # the invariants agree as well (eigenvalues of the symmetric part: Love–Weber stress is only
+    # symmetric to the unbalanced torques of the packing)
     assert np.trace(sig_b) == pytest.approx(np.trace(sig_a), rel=1e-9)
-    np.testing.assert_allclose(np.linalg.eigvalsh(sig_b), np.linalg.eigvalsh(sig_a), rtol=0,
-                               atol=1e-9 * np.linalg.norm(sig_a))
+    np.testing.assert_allclose(np.linalg.eigvalsh(sig_b + sig_b.T), np.linalg.eigvalsh(sig_a + sig_a.T),
+                               rtol=0, atol=1e-9 * np.linalg.norm(sig_a))
 
 
 def test_rotation_with_tangential_history_and_motion(sample):
@@ -193,5 +195,7 @@ def test_contact_across_the_boundary_equals_interior_contact(straddle, where):
     outer.run(50)
     assert inner.pfn[0] > 0.0
     assert outer.pfn[0] == pytest.approx(inner.pfn[0], rel=1e-10)
-    np.testing.assert_allclose(outer.hist, inner.hist, rtol=0, atol=1e-10 * np.abs(inner.hist).max(axis=0))
+    for cols in (slice(0, 3), slice(3, 6)):               # shear force (N), rolling moment (N m)
+        np.testing.assert_allclose(outer.hist[:, cols], inner.hist[:, cols], rtol=0,
+                                   atol=1e-10 * np.abs(inner.hist[:, cols]).max())
     np.testing.assert_allclose(outer.v, inner.v, rtol=0, atol=1e-10 * np.abs(inner.v).max())

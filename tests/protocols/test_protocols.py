@@ -1,0 +1,92 @@
+"""The protocols run end to end on small samples and write schema-valid files (issue: protocols)."""
+
+import json
+
+import numba
+import numpy as np
+import pytest
+import xarray as xr
+
+from liqdem import api, presets
+from liqdem.schema import validate_file
+
+N = 300  # particles: small enough for seconds per test
+
+
+@pytest.fixture(scope="module")
+def workdir(tmp_path_factory):
+    numba.set_num_threads(1)
+    return tmp_path_factory.mktemp("protocols")
+
+
+def _case(test, **kw):
+    c = presets.case(test, scale="ci", seed=3, n_particles=N, **kw)
+    if c.monotonic is not None:
+        c = type(c)(**{**c.__dict__, "monotonic": c.monotonic.replace(axial_strain_max=0.03)})
+    return c
+
+
+def _history_equal(a: xr.Dataset, b: xr.Dataset):
+    assert set(a.data_vars) == set(b.data_vars)
+    for k in a.data_vars:
+        np.testing.assert_array_equal(a[k].values, b[k].values, err_msg=k)
+
+
+def test_preparation_reaches_stress_target_and_reports_void_ratio(workdir):
+    c = _case("UC1")
+    sim, attrs = api.prepare_case(c, workdir / "UC1.sample.nc")
+    assert validate_file(workdir / "UC1.sample.nc") == []
+    m = sim.measure()
+    assert np.all(np.abs(np.diag(m.stress) - 100e3) <= 0.005 * 100e3 + 1e-9)
+    assert m.unbalanced_force_ratio <= c.preparation.ufr_tol
+    assert 0.5 < attrs["void_ratio"] < 1.0
+    stages = json.loads(attrs["preparation_stages"])
+    assert [s["name"] for s in stages] == ["expansion", "rearrangement", "compression_low", "compression_high"]
+    assert all(s["converged"] for s in stages)
+
+
+def test_same_seed_same_sample_bits(workdir):
+    c = _case("UC1")
+    api.prepare_case(c, workdir / "again.sample.nc", reuse=False)
+    a = xr.open_dataset(workdir / "UC1.sample.nc")
+    b = xr.open_dataset(workdir / "again.sample.nc")
+    for k in ("fractional_position", "velocity", "angular_velocity", "radius", "pair_shear_force", "cell"):
+        np.testing.assert_array_equal(a[k].values, b[k].values)
+
+
+@pytest.mark.parametrize("test", ["UC1", "UC1-cyclic"])
+def test_protocol_writes_schema_valid_history(workdir, test):
+    c = _case(test, **({"max_cycles": 2} if test == "UC1-cyclic" else {}))
+    ds = api.run_case(c, workdir, checkpoint_every_s=None)
+    path = workdir / f"{test}.nc"
+    assert validate_file(path) == []
+    assert ds.attrs["test_id"] == test and ds.attrs["n_particles"] == N
+    assert ds.sizes["record"] > 5 and ds.sizes["snapshot"] >= 2
+    # constant volume throughout, strains consistent
+    assert np.max(np.abs(ds["volumetric_strain"].values)) < 1e-10
+    np.testing.assert_allclose(ds["shear_strain"], ds["axial_strain"] - ds["radial_strain"], rtol=0, atol=1e-15)
+    if test == "UC1":
+        assert ds["axial_strain"].values[-1] >= 0.03
+        assert ds["p"].values[0] == pytest.approx(100e3, rel=0.01)
+    else:
+        assert list(ds["cycle_number"].values) == [1, 2]
+        assert np.max(ds["q"].values) >= 60e3 and np.min(ds["q"].values) <= -60e3
+        assert np.all(ds["double_amplitude_strain"].values > 0)
+
+
+def test_resume_after_kill_equals_uninterrupted(workdir, tmp_path):
+    c = _case("UC1")
+    full = api.run_case(c, workdir / "full", checkpoint_every_s=None)
+    calls = {"n": 0}
+
+    def killer(frac, m):
+        calls["n"] += 1
+        if calls["n"] == 40:
+            raise KeyboardInterrupt
+    out = workdir / "killed"
+    with pytest.raises(KeyboardInterrupt):
+        api.run_case(c, out, checkpoint_every_s=0.0, progress_test=killer)
+    assert (out / "UC1.nc.ckpt.nc").exists() and not (out / "UC1.nc").exists()
+    resumed = api.run_case(c, out, resume=True, checkpoint_every_s=0.0)
+    assert not (out / "UC1.nc.ckpt.nc").exists()
+    _history_equal(full, resumed)

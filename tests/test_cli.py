@@ -1,0 +1,61 @@
+"""Command-line interface: help, bad input gives one clear line and a non-zero exit."""
+
+import subprocess
+import sys
+
+import pytest
+
+from liqdem.cli import main
+
+
+def test_help_explains_every_option(capsys):
+    with pytest.raises(SystemExit) as e:
+        main(["run", "--help"])
+    assert e.value.code == 0
+    out = capsys.readouterr().out
+    for opt in ("--scale", "--seed", "--out", "--p0", "--q-amp", "--max-cycles", "--axial-strain-max",
+                "--mu-prep", "--resume", "--quiet", "--lever-arm", "--threads"):
+        assert opt in out
+
+
+def test_python_dash_m_entry_point():
+    r = subprocess.run([sys.executable, "-m", "liqdem", "--help"], capture_output=True, text=True)
+    assert r.returncode == 0 and "prepare" in r.stdout and "validate" in r.stdout
+
+
+def test_unknown_test_is_refused(capsys):
+    with pytest.raises(SystemExit) as e:
+        main(["run", "UC9", "--out", "x"])
+    assert e.value.code == 2
+    assert "invalid choice: 'UC9'" in capsys.readouterr().err
+
+
+def test_negative_pressure_is_refused(capsys, tmp_path):
+    assert main(["run", "UC1", "--p0", "-5", "--scale", "ci", "--out", str(tmp_path)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "--p0" in err[0] and "> 0" in err[0]
+    assert not any(tmp_path.iterdir())
+
+
+def test_bad_mu_prep_names_the_field(capsys, tmp_path):
+    assert main(["prepare", "UC1", "--mu-prep", "-1", "--scale", "ci", "--out", str(tmp_path / "s.nc")]) == 2
+    err = capsys.readouterr().err
+    assert "mu_prep" in err and "[0.0, inf)" in err
+
+
+def test_validate_explains_a_non_schema_file(capsys, tmp_path):
+    import xarray as xr
+    p = tmp_path / "other.nc"
+    xr.Dataset({"a": ("x", [1.0, 2.0])}).to_netcdf(p)
+    assert main(["validate", str(p)]) == 1
+    assert "kind" in capsys.readouterr().err
+
+
+def test_truncated_and_text_files_give_one_line(capsys, tmp_path):
+    t = tmp_path / "notes.nc"
+    t.write_text("not a netcdf file\n")
+    assert main(["info", str(t)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "notes.nc" in err[0]
+    assert main(["validate", str(tmp_path / "missing.nc")]) == 1
+    assert "missing.nc" in capsys.readouterr().err
