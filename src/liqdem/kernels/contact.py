@@ -55,7 +55,12 @@ def branch(s, h, i, j):
     return _matvec(h, d0, d1, d2)
 
 
-@njit(cache=True, parallel=True, fastmath=False, error_model="numpy")
+# fastmath: contraction into FMA and reciprocal approximations only; never "nnan"/"ninf", so the
+# non-finite checks downstream stay meaningful (results stay deterministic: the code is fixed).
+FAST = {"contract", "arcp"}
+
+
+@njit(cache=True, parallel=True, fastmath=FAST, error_model="numpy")
 def pair_forces(s, v, w, r, minv, iinv, h, vgrad, rowptr, col, hist, pf, pfn, pst, bsum,
                 dt, estar, shear_mod, poisson, mu, jn, mu_r, lever_mode, lever_len, radius_mode):
     """Compute all pair forces and update the contact history (one time step).
@@ -168,7 +173,7 @@ def pair_forces(s, v, w, r, minv, iinv, h, vgrad, rowptr, col, hist, pf, pfn, ps
             tj0 = lj * x0
             tj1 = lj * x1
             tj2 = lj * x2
-            om2_p = fn * 1.5 / delta * (minv[i] + minv[j])
+            om2_p = 2.0 * estar * a * (minv[i] + minv[j])  # tangent normal stiffness dF_n/dδ = 2E*a
             om2_t = ks * (minv[i] + minv[j] + li * li * iinv[i] + lj * lj * iinv[j])
             if om2_t > om2_p:
                 om2_p = om2_t

@@ -27,7 +27,7 @@ def _sign(x):
     return (x > 0.0) - (x < 0.0)
 
 
-@njit(cache=True, parallel=True, error_model="numpy")
+@njit(cache=True, parallel=True, fastmath={"contract"}, error_model="numpy")
 def advance_particles(s, v, w, minv, iinv, h_build, hinv, s_build, rowptr, tptr, tidx, pf,
                       dt, alpha, bmax):
     """One centred-difference update of all particles.
