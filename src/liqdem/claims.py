@@ -55,8 +55,10 @@ DA_RATIO = 3.0
 """'Much larger' DA: min DA after initial liquefaction ≥ DA_RATIO × max DA before."""
 CORRELATION_MIN = 0.99
 """Pearson r of fn_mean against p'/Z needed for '⟨f_n⟩ tracks p'/Z'."""
-IDENTITY_RTOL = 1e-6
-"""Relative tolerance of the bookkeeping identity Σ f_n ℓ = 3 p' V per snapshot."""
+IDENTITY_RTOL = 1e-8
+"""Relative tolerance of the stress-trace identity Σ (f_n ℓ − F_s·d) = 3 p' V per snapshot (rounding of the sums over contacts)."""
+NORMAL_PART_RTOL = 1e-4
+"""Relative tolerance of its normal part Σ f_n ℓ = 3 p' V (the shear force is not exactly normal to d)."""
 FIRST_LOADING_RTOL = 0.05
 """UC1-cyclic's first loading matches UC1 when fn_mean and fn_cov at equal q differ by less than this."""
 
@@ -183,7 +185,11 @@ class States:
 
 
 def states(ds: xr.Dataset) -> States:
-    """Peak, quasi-steady state (q minimum after the peak) and p' minimum of a monotonic test."""
+    """Peak, quasi-steady state (q minimum after the peak) and p' minimum of a monotonic test.
+
+    ``peak`` is -1 when q has no peak (its smoothed maximum lies in the last SMOOTH records and no
+    quasi-steady state was found); ``quasi_steady`` is -1 when there is none.
+    """
     q = ds["q"].values
     p = ds["p"].values
     qs = smooth(q)
@@ -198,6 +204,8 @@ def states(ds: xr.Dataset) -> States:
     qss = iq if (dd > thr and rise > thr and iq < qs.size - 1) else -1
     if qss < 0 and dd <= thr:
         ipk = int(np.argmax(qs))
+    if qss < 0 and ipk >= qs.size - SMOOTH:
+        ipk = -1          # q still rising at the end: no peak
     return States(peak=ipk, quasi_steady=qss, p_min=int(np.argmin(smooth(p))), drawdown=dd,
                   rise_after=rise, q_noise=sig)
 
@@ -247,17 +255,19 @@ def uc3_static_liquefaction(uc3: xr.Dataset) -> ClaimResult:
     st = states(uc3)
     g = _gamma(uc3)
     i = int(np.argmin(uc3["p"].values))
-    peak_before = st.peak < i
+    peak_before = 0 <= st.peak < i
     p_ok = liq["p_min_ratio"] <= LIQUEFIED_P
     q_ok = liq["q_ratio"] <= LIQUEFIED_Q
     ok = [p_ok, q_ok] if peak_before else [False]
-    res = (f"peak q = {_kpa(liq['q_peak'])} at γ = {_pct(g[st.peak])}; afterwards p' falls to "
+    res = ((f"peak q = {_kpa(liq['q_peak'])} at γ = {_pct(g[st.peak])}; afterwards" if peak_before else
+            "no peak of q before the smallest p'; there") + " p' falls to "
            f"{_kpa(liq['p_min'])} ({_pct(liq['p_min_ratio'])} of p'0) with q = {_kpa(liq['q_at_p_min'])} "
            f"({_pct(liq['q_ratio'])} of the peak) at γ = {_pct(g[i])}; test ended by {liq['end_reason']}")
     return ClaimResult("UC3-static-liquefaction",
                        "Loose UC3: q rises to a peak and then p' and q both fall to (near) zero: static liquefaction.",
                        res, _outcome(ok),
-                       {**liq, "peak_record": st.peak, "gamma_peak": float(g[st.peak]), "gamma_p_min": float(g[i]),
+                       {**liq, "peak_record": st.peak, "gamma_peak": float(g[st.peak]) if st.peak >= 0 else float("nan"),
+                        "gamma_p_min": float(g[i]),
                         "criterion": f"p'_min ≤ {LIQUEFIED_P:g} p'0 and q there ≤ {LIQUEFIED_Q:g} q_peak, after the peak"})
 
 
@@ -270,12 +280,13 @@ def uc3_force_trends(uc3: xr.Dataset) -> ClaimResult:
     g = _gamma(uc3)
     m = uc3["fn_mean"].values
     c = uc3["fn_cov"].values
-    k = st.peak
+    k = st.peak if st.peak >= 0 else g.size - 1
     t = {"mean_before": trend(g[:k + 1], m[:k + 1]), "cov_before": trend(g[:k + 1], c[:k + 1]),
          "mean_after": trend(g[k:], m[k:]), "cov_after": trend(g[k:], c[k:])}
     want = {"mean_before": -1, "cov_before": 1, "mean_after": -1, "cov_after": 1}
     ok = [t[n].direction == want[n] for n in want]
-    res = (f"peak at γ = {_pct(g[k])}. Before: " + _fmt_trend("mean", t["mean_before"], 1e3, " mN") + "; "
+    res = ((f"peak at γ = {_pct(g[k])}" if st.peak >= 0 else "no peak of q (all records count as 'before')")
+           + ". Before: " + _fmt_trend("mean", t["mean_before"], 1e3, " mN") + "; "
            + _fmt_trend("COV", t["cov_before"]) + ". After: " + _fmt_trend("mean", t["mean_after"], 1e3, " mN")
            + "; " + _fmt_trend("COV", t["cov_after"]) + ".")
     return ClaimResult("UC3-force-trends",
@@ -484,27 +495,49 @@ def cyclic_force_trends(cyc: xr.Dataset) -> ClaimResult:
                        res, outcome, det)
 
 
+def cycle_means(cyc: xr.Dataset, var: str) -> tuple[np.ndarray, np.ndarray]:
+    """(cycle numbers, time average of ``var`` over each cycle's records)."""
+    cn = cyc["cycle"].values
+    t = cyc["time"].values
+    y = cyc[var].values
+    cycles, vals = [], []
+    for c in np.unique(cn):
+        idx = np.flatnonzero(cn == c)
+        tt = t[idx]
+        if idx.size >= 2 and tt[-1] > tt[0]:
+            vals.append(float(np.trapezoid(y[idx], tt) / (tt[-1] - tt[0])))
+        else:
+            vals.append(float(y[idx].mean()))
+        cycles.append(int(c))
+    return np.asarray(cycles), np.asarray(vals)
+
+
 def cyclic_path_like_uc3(cyc: xr.Dataset, uc3: xr.Dataset) -> ClaimResult:
     """UC1-cyclic's mean-vs-COV path trends like UC3's: overall decreasing mean, increasing COV.
 
-    Criterion: :func:`trend` against time of fn_mean (falls) and fn_cov (rises) over the records of
-    cycles 1 … N_liq (the whole test if it did not liquefy), and the same for UC3 against γ.
+    Criterion: :func:`trend` against cycle number of the per-cycle time averages (:func:`cycle_means`)
+    of fn_mean (falls) and fn_cov (rises) over cycles 1 … N_liq (all cycles if it did not liquefy); and
+    :func:`trend` against γ of UC3's fn_mean (falls) and fn_cov (rises) over its whole test.
     """
     nl = _liq_cycle(cyc)
-    cn = cyc["cycle"].values
-    sel = cn <= nl if nl > 0 else np.ones_like(cn, bool)
-    t = cyc["time"].values[sel]
-    tm, tc = trend(t, cyc["fn_mean"].values[sel]), trend(t, cyc["fn_cov"].values[sel])
+    cm, m = cycle_means(cyc, "fn_mean")
+    _, c = cycle_means(cyc, "fn_cov")
+    sel = cm <= nl if nl > 0 else np.ones_like(cm, bool)
+    tm, tc = trend(cm[sel], m[sel]), trend(cm[sel], c[sel])
     g = _gamma(uc3)
     um, uc = trend(g, uc3["fn_mean"].values), trend(g, uc3["fn_cov"].values)
     ok = [tm.direction == -1, tc.direction == 1, um.direction == -1, uc.direction == 1]
-    res = (f"UC1-cyclic (cycles 1–{nl if nl > 0 else int(cn.max())}): " + _fmt_trend("mean", tm, 1e3, " mN") + "; "
-           + _fmt_trend("COV", tc) + ". UC3: " + _fmt_trend("mean", um, 1e3, " mN") + "; " + _fmt_trend("COV", uc) + ".")
+    last = int(cm[sel].max()) if sel.any() else 0
+    res = (f"UC1-cyclic, per-cycle averages of cycles 1–{last}: " + _fmt_trend("mean", tm, 1e3, " mN") + "; "
+           + _fmt_trend("COV", tc) + ". UC3 over its test: " + _fmt_trend("mean", um, 1e3, " mN") + "; "
+           + _fmt_trend("COV", uc) + ".")
     return ClaimResult("UC1-cyclic-path-like-UC3",
                        "UC1-cyclic: the overall mean-versus-COV trend is a decreasing mean and an increasing COV, "
                        "like the loose UC3 (Fig. 7).",
                        res, _outcome(ok), {"cyclic_mean": tm.as_dict(), "cyclic_cov": tc.as_dict(),
-                                           "uc3_mean": um.as_dict(), "uc3_cov": uc.as_dict()})
+                                           "uc3_mean": um.as_dict(), "uc3_cov": uc.as_dict(),
+                                           "cycles": cm[sel].tolist(), "cycle_fn_mean": m[sel].tolist(),
+                                           "cycle_fn_cov": c[sel].tolist()})
 
 
 def cyclic_first_loading_like_uc1(cyc: xr.Dataset, uc1: xr.Dataset) -> ClaimResult:
@@ -563,9 +596,11 @@ def fn_tracks_p_over_z(histories: dict[str, xr.Dataset], samples: dict[str, xr.D
     """⟨f_n⟩ tracks p'/Z.
 
     Criteria: (a) Pearson r ≥ CORRELATION_MIN between fn_mean and p'/Z over the records (Z > 0) of
-    every test; (b) where the sample files are given, the bookkeeping identity Σ_c f_n ℓ = 3 p' V holds
-    to IDENTITY_RTOL at every snapshot, with V = (1 + e)·V_s from the record's void ratio and the
-    sample's radii (contact part of the stress; spheres, so f·ℓ = f_n ℓ).
+    every test; (b) where the sample files are given, at every snapshot the trace of the Love–Weber
+    stress, Σ_c (f_n ℓ − F_s·d) = 3 p' V, holds to IDENTITY_RTOL (V = (1 + e)·V_s from the record's void
+    ratio and the sample's radii), and the normal part alone, Σ_c f_n ℓ = 3 p' V (i.e.
+    ⟨f_n ℓ⟩ = 3p'V/N_c), to NORMAL_PART_RTOL (the stored shear force F_s is not exactly normal to the
+    branch vector d).
     """
     rs, n_rec = {}, 0
     for k, ds in histories.items():
@@ -579,7 +614,7 @@ def fn_tracks_p_over_z(histories: dict[str, xr.Dataset], samples: dict[str, xr.D
     det = {"pearson_r": rs, "records": n_rec}
     ident = None
     if samples:
-        errs = []
+        exact, normal = [], []
         for k, ds in histories.items():
             s = samples.get("UC1" if k == "UC1-cyclic" else k)
             if s is None or "snapshot_record" not in ds:
@@ -587,23 +622,29 @@ def fn_tracks_p_over_z(histories: dict[str, xr.Dataset], samples: dict[str, xr.D
             vs = float(np.sum(4.0 / 3.0 * np.pi * s["radius"].values ** 3))
             off = np.append(ds["snapshot_offset"].values, ds.sizes["snapshot_contact"])
             fn = ds["contact_normal_force"].values
-            ell = np.linalg.norm(ds["contact_branch"].values, axis=1)
+            d = ds["contact_branch"].values
+            ell = np.linalg.norm(d, axis=1)
+            ftd = np.einsum("ij,ij->i", ds["contact_tangential_force"].values, d)
+            p0 = float(ds.attrs.get("p0", 1e5))
             for n, r in enumerate(ds["snapshot_record"].values):
                 a, b = off[n], off[n + 1]
                 vol = (1.0 + float(ds["void_ratio"].values[r])) * vs
-                lhs = float(np.sum(fn[a:b] * ell[a:b]))
                 rhs = 3.0 * float(ds["p"].values[r]) * vol
-                scale = max(abs(rhs), 1e-30)
-                if rhs > 1e-9 * 3 * float(ds.attrs.get("p0", 1e5)) * vol:
-                    errs.append(abs(lhs - rhs) / scale)
-        if errs:
-            ident = float(max(errs)) <= IDENTITY_RTOL
-            det.update({"identity_snapshots": len(errs), "identity_max_rel_err": float(max(errs))})
+                if rhs <= 1e-9 * 3.0 * p0 * vol:
+                    continue
+                fl = float(np.sum(fn[a:b] * ell[a:b]))
+                exact.append(abs(fl - float(np.sum(ftd[a:b])) - rhs) / rhs)
+                normal.append(abs(fl - rhs) / rhs)
+        if exact:
+            ident = max(exact) <= IDENTITY_RTOL and max(normal) <= NORMAL_PART_RTOL
+            det.update({"identity_snapshots": len(exact), "identity_max_rel_err": float(max(exact)),
+                        "normal_part_max_rel_err": float(max(normal))})
     ok = [corr_ok] + ([ident] if ident is not None else [])
     res = "Pearson r(fn_mean, p'/Z): " + ", ".join(f"{k} {v:.4f}" for k, v in rs.items())
     if ident is not None:
-        res += (f"; Σ f_n ℓ = 3p'V holds at {det['identity_snapshots']} snapshots to a relative error of "
-                f"{det['identity_max_rel_err']:.1e} (tolerance {IDENTITY_RTOL:g})")
+        res += (f"; at {det['identity_snapshots']} snapshots Σ(f_n ℓ − F_s·d) = 3p'V holds to "
+                f"{det['identity_max_rel_err']:.1e} (tolerance {IDENTITY_RTOL:g}) and Σ f_n ℓ = 3p'V to "
+                f"{det['normal_part_max_rel_err']:.1e} (tolerance {NORMAL_PART_RTOL:g})")
     return ClaimResult("fn-tracks-p-over-Z",
                        "Cross-check (physics): the mean normal force follows p'/Z, since ⟨f_n ℓ⟩ = 3p'V/N_c.",
                        res, _outcome(ok), det)

@@ -11,6 +11,7 @@ import ast
 import inspect
 import json
 import os
+import re
 from pathlib import Path
 
 import numpy as np
@@ -23,7 +24,7 @@ MONOTONIC = ("UC1", "UC2", "UC3")
 COLORS = {"UC1": "#1f77b4", "UC2": "#ff7f0e", "UC3": "#d62728", "UC1-cyclic": "#2ca02c"}
 LABELS = {"UC1": "UC1 (dense)", "UC2": "UC2 (medium)", "UC3": "UC3 (loose)", "UC1-cyclic": "UC1-cyclic"}
 FIGSIZE = (7, 4)
-FIGSIZE_PAIR = (10, 4)
+FIGSIZE_PAIR = (9.5, 4)
 
 
 def repo_root() -> Path:
@@ -50,15 +51,23 @@ def require_data(d=None, tests=TESTS, samples=("UC1", "UC2", "UC3")) -> Path:
 def style():
     """Matplotlib defaults readable at book width."""
     import matplotlib as mpl
-    mpl.rcParams.update({"figure.figsize": FIGSIZE, "font.size": 11, "axes.labelsize": 11,
-                         "legend.fontsize": 10, "xtick.labelsize": 10, "ytick.labelsize": 10,
+    try:  # in a notebook kernel, draw inline even when MPLBACKEND=Agg is exported (make book does)
+        from IPython import get_ipython
+        ip = get_ipython()
+        if ip is not None and getattr(ip, "kernel", None) is not None:
+            ip.run_line_magic("matplotlib", "inline")
+    except ImportError:
+        pass
+    mpl.rcParams.update({"figure.figsize": FIGSIZE, "font.size": 12, "axes.labelsize": 12,
+                         "axes.titlesize": 12, "legend.fontsize": 10, "xtick.labelsize": 11, "ytick.labelsize": 11,
                          "axes.grid": True, "grid.alpha": 0.3, "figure.dpi": 100, "savefig.dpi": 120,
                          "figure.constrained_layout.use": True})
 
 
-def load_histories(d) -> dict[str, xr.Dataset]:
+def load_histories(d, tests=TESTS) -> dict[str, xr.Dataset]:
+    """The history files of ``tests`` (validated against the schema)."""
     from .ncio import read_dataset
-    return {t: read_dataset(Path(d) / f"{t}.nc", "history") for t in TESTS}
+    return {t: read_dataset(Path(d) / f"{t}.nc", "history") for t in tests}
 
 
 def load_samples(d) -> dict[str, xr.Dataset]:
@@ -71,6 +80,16 @@ def load_samples(d) -> dict[str, xr.Dataset]:
 
 # --------------------------------------------------------------------------- tables
 
+class Plain:
+    """A string whose text/plain form is itself (no quotes), for MyST-NB ``glue`` of words."""
+
+    def __init__(self, text):
+        self.text = str(text)
+
+    def __repr__(self):
+        return self.text
+
+
 def attribute_docs(cls) -> dict[str, str]:
     """Attribute docstrings (the string literal after each annotated field) of a dataclass."""
     tree = ast.parse(inspect.getsource(cls))
@@ -79,7 +98,8 @@ def attribute_docs(cls) -> dict[str, str]:
     for a, b in zip(body, body[1:]):
         if isinstance(a, ast.AnnAssign) and isinstance(b, ast.Expr) and isinstance(b.value, ast.Constant) \
                 and isinstance(b.value.value, str):
-            docs[a.target.id] = " ".join(b.value.value.split())
+            text = " ".join(b.value.value.split())
+            docs[a.target.id] = re.sub(r":\w+:`~?([^`]+)`", r"\1", text)   # Sphinx roles -> plain names
     return docs
 
 
@@ -91,14 +111,35 @@ def table1_rows():
     return [(f.name, getattr(TABLE1, f.name), docs.get(f.name, "")) for f in dataclasses.fields(Table1)]
 
 
-def html_table(rows, header, escape=True):
-    """A small HTML table for notebook output (rendered by MyST-NB)."""
+def html_table(rows, header, escape=True, cls=""):
+    """A small HTML table for notebook output (rendered by MyST-NB); ``cls`` adds CSS classes."""
     import html as _h
     from IPython.display import HTML
     e = _h.escape if escape else (lambda s: s)
     head = "".join(f"<th>{e(str(h))}</th>" for h in header)
     body = "".join("<tr>" + "".join(f"<td>{e(str(c))}</td>" for c in r) + "</tr>" for r in rows)
-    return HTML(f'<table class="table liqdem-table"><thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>')
+    return HTML(f'<table class="table liqdem-table {cls}"><thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>')
+
+
+OUTCOME_STYLE = {"reproduced": ("✔", "#1a7f37"), "partly": ("≈", "#9a6700"), "not reproduced": ("✘", "#cf222e")}
+
+
+def claims_table(results):
+    """The claims as an HTML table: outcome (symbol and word, coloured), claim, paper, ours."""
+    import html as _h
+    rows = []
+    for r in results:
+        sym, col = OUTCOME_STYLE[r.outcome]
+        badge = f'<span style="color:{col};font-weight:bold;white-space:nowrap">{sym} {_h.escape(r.outcome)}</span>'
+        rows.append([f"{badge}<br><code>{_h.escape(r.claim_id)}</code>", _h.escape(r.paper_statement),
+                     _h.escape(r.our_result)])
+    return html_table(rows, ["outcome and claim", "the paper", "our data"], escape=False, cls="liqdem-claims")
+
+
+def short_commit(c: str) -> str:
+    """First 10 hex digits of a commit, keeping a ``-dirty`` suffix."""
+    c = str(c)
+    return c[:10] + ("-dirty" if c.endswith("-dirty") else "") if len(c) >= 10 else c
 
 
 def fmt_value(v) -> str:
@@ -126,16 +167,6 @@ def preparation_stages(sample: xr.Dataset) -> list[dict]:
 
 # --------------------------------------------------------------------------- figures
 
-def _mark_states(ax, ds, x, y, with_labels=True):
-    st = claims.states(ds)
-    marks = [(st.peak, "^", "peak")]
-    if st.quasi_steady >= 0:
-        marks.append((st.quasi_steady, "o", "quasi-steady"))
-    for i, m, lab in marks:
-        ax.plot(x[i], y[i], m, color="k", ms=8, mfc="none", mew=1.5, zorder=5,
-                label=lab if with_labels else None)
-
-
 def fig3(hist):
     """Fig. 3: (a) q vs γ and (b) stress paths q–p' of UC1, UC2, UC3; peak and quasi-steady states marked."""
     import matplotlib.pyplot as plt
@@ -147,8 +178,11 @@ def fig3(hist):
         a.plot(g, q, color=COLORS[t], label=LABELS[t])
         b.plot(p, q, color=COLORS[t], label=LABELS[t])
         st = claims.states(ds)
-        for i, m, lab in [(st.peak, "^", "peak")] + ([(st.quasi_steady, "o", "quasi-steady state")]
-                                                    if st.quasi_steady >= 0 else []):
+        marks = ([(st.peak, "^", "peak")] if st.peak >= 0 else []) + \
+            ([(st.quasi_steady, "o", "quasi-steady state")] if st.quasi_steady >= 0 else [])
+        if ds.attrs.get("end_reason") == "liquefied":
+            marks.append((g.size - 1, "X", "liquefied (steady state)"))
+        for i, m, lab in marks:
             kw = dict(color="k", ms=8, mfc="none", mew=1.5, zorder=5, ls="none")
             a.plot(g[i], q[i], m, label=None if lab in labelled else lab, **kw)
             b.plot(p[i], q[i], m, **kw)
@@ -172,7 +206,8 @@ def fig4(hist):
         a.plot(g, m, color=COLORS[t], label=LABELS[t])
         b.plot(g, c, color=COLORS[t], label=LABELS[t])
         st = claims.states(ds)
-        for i, mk in [(st.peak, "^")] + ([(st.quasi_steady, "o")] if st.quasi_steady >= 0 else []):
+        marks = ([(st.peak, "^")] if st.peak >= 0 else []) + ([(st.quasi_steady, "o")] if st.quasi_steady >= 0 else [])
+        for i, mk in marks:
             for ax, y in ((a, m), (b, c)):
                 ax.plot(g[i], y[i], mk, color="k", ms=8, mfc="none", mew=1.5, zorder=5)
     a.set(xlabel="shear strain γ (%)", ylabel="mean normal force ⟨f_n⟩ (mN)", title="(a) mean")
@@ -244,22 +279,40 @@ def fig6(cyc):
         ax.set_xlim(left=0)
     a.set(ylabel="mean normal force ⟨f_n⟩ (mN)", title="(a) mean")
     b.set(ylabel="COV of f_n (–)", title="(b) coefficient of variation")
+    before = cyc["cycle"].values < nl if nl > 1 else np.zeros(c.size, bool)
+    if before.any() and c.max() > 1.5 * c[before].max():
+        top = 1.5 * c[before].max()
+        b.set_ylim(0, top)
+        b.set_title(f"(b) coefficient of variation (axis cut at {top:.2f})")
     a.legend(loc="best")
     return fig
 
 
 def fig7(hist):
-    """Fig. 7: mean vs COV of f_n for all four tests (arrows in the direction of loading)."""
+    """Fig. 7: mean vs COV of f_n for all four tests; (a) whole tests (log axes), (b) near the start."""
     import matplotlib.pyplot as plt
-    fig, ax = plt.subplots(figsize=(7, 5))
+    fig, axs = plt.subplots(1, 2, figsize=FIGSIZE_PAIR)
+    m0 = max(float(hist[t]["fn_mean"].values[0]) for t in TESTS) * 1e3
+    ylim = 1.6 * m0
+    xs = []
     for t in TESTS:
         ds = hist[t]
         c, m = ds["fn_cov"].values, 1e3 * ds["fn_mean"].values
-        lw = 0.8 if t == "UC1-cyclic" else 1.8
-        ax.plot(c, m, color=COLORS[t], lw=lw, label=LABELS[t], alpha=0.8 if t == "UC1-cyclic" else 1)
-        ax.plot(c[0], m[0], "o", color=COLORS[t], ms=6)
-        ax.plot(c[-1], m[-1], "s", color=COLORS[t], ms=6)
-    ax.set(xlabel="COV of f_n (–)", ylabel="mean normal force ⟨f_n⟩ (mN)")
-    ax.set_ylim(bottom=0)
-    ax.legend(loc="best", title="● start  ■ end")
+        ok = m > 0
+        c, m = c[ok], m[ok]
+        xs.append(c[m <= ylim])
+        for ax in axs:
+            ax.plot(c, m, color=COLORS[t], lw=1.0 if t == "UC1-cyclic" else 1.8, label=LABELS[t],
+                    alpha=0.75 if t == "UC1-cyclic" else 1.0)
+            ax.plot(c[0], m[0], "o", color=COLORS[t], ms=7, mec="k")
+            ax.plot(c[-1], m[-1], "s", color=COLORS[t], ms=7, mec="k")
+    a, b = axs
+    a.set_xscale("log")
+    a.set_yscale("log")
+    a.set(xlabel="COV of f_n (–)", ylabel="mean normal force ⟨f_n⟩ (mN)", title="(a) whole tests (log axes)")
+    xall = np.concatenate(xs)
+    b.set_xlim(max(0.0, 0.9 * float(xall.min())), float(np.quantile(xall, 0.99)) * 1.05)
+    b.set_ylim(0, ylim)
+    b.set(xlabel="COV of f_n (–)", ylabel="mean normal force ⟨f_n⟩ (mN)", title="(b) near the isotropic state")
+    a.legend(loc="best", title="● start  ■ end", fontsize=9)
     return fig

@@ -78,8 +78,10 @@ class CyclicConfig:
     """Deviator servo gain (s-1), normalised by p'0."""
     inertial_number: float = 1e-3
     """Cap on the axial strain rate through I (1)."""
-    min_rate: float = 0.5
-    """The rate cap never falls below this (s-1)."""
+    min_rate: float = 20.0
+    """The rate cap never falls below this (s-1): once liquefied (p' → 0) the sample flows at this
+    rate until it regains strength, which keeps the post-liquefaction cycles affordable (the
+    inertial number is then large by definition; the cycles before liquefaction run at I ≤ 1e-3)."""
     max_rate: float = 50.0
     """Highest axial strain rate (s-1)."""
     max_cycles: int = 30
@@ -90,8 +92,12 @@ class CyclicConfig:
     """Initial liquefaction when r_u = Δu/p'0 reaches this (1) ..."""
     da_liquefied: float = 0.05
     """... or the double-amplitude axial strain of a cycle reaches this (1)."""
-    axial_strain_limit: float = 0.25
+    axial_strain_limit: float = 0.10
     """Stop when |ε_a| exceeds this (1)."""
+    record_strain: float = 2e-4
+    """Record at a check when ε_a moved this much (1), or q or p' moved ``record_stress`` ..."""
+    record_stress: float = 2e3
+    """... this much (Pa) since the last record; reversals are always recorded."""
     check_every: int = 100
     """Steps between decisions (and records)."""
     snapshot_every_reversal: bool = True
@@ -231,7 +237,11 @@ def run_cyclic(sim, cfg: CyclicConfig, *, checkpoint_to=None, checkpoint_every_s
         stop = ("q_above", cfg.q_amplitude) if sign > 0 else ("q_below", -cfg.q_amplitude)
         reached = _advance_to_check(sim, cfg.check_every, stop)
         m = sim.measure()
-        rec.record(m, cycle=state["cycle"], q_target=sign * cfg.q_amplitude)
+        last = {k: rec.rows[k][-1] for k in ("axial_strain", "q", "p")}
+        if (reached or abs(m.axial_strain - last["axial_strain"]) >= cfg.record_strain
+                or abs(m.q - last["q"]) >= cfg.record_stress or abs(m.p - last["p"]) >= cfg.record_stress
+                or abs(m.axial_strain) > cfg.axial_strain_limit):
+            rec.record(m, cycle=state["cycle"], q_target=sign * cfg.q_amplitude)
         state["ea_max"] = max(state["ea_max"], m.axial_strain)
         state["ea_min"] = min(state["ea_min"], m.axial_strain)
         state["p_min"] = min(state["p_min"], m.p)
