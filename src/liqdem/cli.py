@@ -114,7 +114,7 @@ def _cmd_prepare(args):
     cb, bar = _prep_progress(args.quiet, args.test)
     args.out.parent.mkdir(parents=True, exist_ok=True)
     sim, attrs = prepare_case(c, args.out, progress=cb, reuse=False)
-    if bar:
+    if bar is not None:
         bar.close()
     print(f"{args.test}: {sim.n_particles} particles, void ratio {attrs['void_ratio']:.4f}, "
           f"p' = {attrs['p'] / 1e3:.2f} kPa -> {args.out}")
@@ -142,7 +142,7 @@ def _cmd_run(args):
             bar = _bar(args.quiet, c.cyclic.max_cycles, f"{t} cycles", "cycle")
 
             def prog(cycle, m, bar=bar):
-                if bar:
+                if bar is not None:
                     bar.n = cycle - 1
                     bar.set_postfix_str(f"p'={m.p / 1e3:.1f} kPa q={m.q / 1e3:.1f} kPa ea={m.axial_strain:.4f}",
                                         refresh=False)
@@ -151,14 +151,14 @@ def _cmd_run(args):
             bar = _bar(args.quiet, 100, f"{t} shear", "%")
 
             def prog(frac, m, bar=bar):
-                if bar:
+                if bar is not None:
                     bar.n = int(100 * frac)
                     bar.set_postfix_str(f"p'={m.p / 1e3:.1f} kPa q={m.q / 1e3:.1f} kPa", refresh=False)
                     bar.refresh()
         ds = run_case(c, args.out, resume=args.resume, checkpoint_every_s=args.checkpoint_every,
                       progress_prepare=cb, progress_test=prog)
         for b in (pbar, bar):
-            if b:
+            if b is not None:
                 b.close()
         s = summary(ds)
         print(f"{t}: e0 = {s['void_ratio_before_shear']:.4f}, q_peak = {s['q_peak'] / 1e3:.1f} kPa, "
