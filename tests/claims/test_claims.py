@@ -3,9 +3,9 @@
 Each asserts that :mod:`liqdem.claims`, with the criteria and tolerances stated there, finds the
 claim reproduced.  A claim that does not reproduce at this scale is marked ``xfail`` (not strict)
 with our numbers; the criteria are never loosened to make a test pass.  The numbers in the
-reasons are from the ci data of 2026-12-12 (preparation with the paper's μ_prep: void ratios
-0.697 / 0.729 / 0.734 against the paper's 0.745 / 0.783 / 0.792); the μ_prep calibration will
-change them, and an xfail that then passes shows as XPASS.  The book's status chapter shows the
+reasons are from the ci data of 2026-12-12 (calibrated preparation, lever arm μ_r·a: void ratios
+0.733 / 0.799 / 0.803 against the paper's 0.745 / 0.783 / 0.792); an xfail that later passes shows
+as XPASS.  The book's status chapter shows the
 same table for the book's data.
 """
 
@@ -14,24 +14,20 @@ import pytest
 pytestmark = pytest.mark.claims
 
 XFAIL_CI = {
-    "UC3-static-liquefaction":
-        "ci: UC3 (e = 0.734) does not liquefy: after the peak (83.8 kPa) p' only falls to 41 % of p'0, "
-        "q to 62 % of the peak, then both rise (needed p' <= 5 %, q <= 10 %)",
-    "UC3-force-trends":
-        "ci: before the peak the mean falls and the COV rises, but after it (no liquefaction) the mean "
-        "rises (+8.6 mN) and the COV falls (-0.11)",
+    "UC2-quasi-steady-state":
+        "ci (N = 1000, e = 0.799 with the calibrated preparation): UC2 flows like UC3 - after its peak q "
+        "falls by 67 kPa to p' = 1 kPa at gamma = 4.7 % with no quasi-steady state; in our model the "
+        "flow/no-flow boundary lies between e = 0.743 and 0.768 (book/data/calibration_ci.json), the "
+        "paper's between 0.783 and 0.792",
+    "UC2-force-trends":
+        "ci: before the p' minimum the mean falls (-2.8 mN) and the COV rises (+0.36) as in the paper, but "
+        "UC2 liquefies, so there is no 'after the quasi-steady state' branch",
     "UC1-force-trends":
-        "ci: the mean falls then rises, but the COV rises only over the first ~3 % of shear strain and "
-        "then falls slowly (last vs first third -0.072, noise 0.0024)",
-    "UC1-cyclic-path-like-UC3":
-        "ci: UC1-cyclic's per-cycle mean falls and COV rises, but the non-liquefying UC3 does not "
-        "(mean +8.6 mN, COV no clear trend)",
+        "ci: the mean falls to its minimum at gamma = 1.2 % then rises (+8.1 mN) as in the paper, but the "
+        "COV does not keep rising: -0.065 last vs first third (noise 0.003)",
     "UC1-cyclic-first-loading":
-        "ci: on the first loading fn_mean matches UC1 within 0.5 % but fn_cov differs by up to 5.8 % "
+        "ci: on the first loading fn_mean matches UC1 within 0.9 % but fn_cov differs by up to 5.1 % "
         "(tolerance 5 %)",
-    "loose-liquefies-dense-does-not":
-        "ci: void ratios are ordered and UC1 does not liquefy, but UC3 does not liquefy either "
-        "(p'_min / p'0 = 0.41)",
 }
 
 CLAIM_IDS = ("UC3-static-liquefaction", "UC3-force-trends", "UC2-quasi-steady-state", "UC2-force-trends",
