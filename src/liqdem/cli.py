@@ -1,4 +1,4 @@
-"""Command-line interface: ``liqdem prepare | run | info | validate``.
+"""Command-line interface: ``liqdem prepare | run | info | validate | campaign``.
 
 Run ``liqdem COMMAND --help`` for the options of each command.  Errors in the input
 give one line on stderr and exit status 2; a numerical blow-up exits with 3.
@@ -18,6 +18,32 @@ EPILOG = """examples:
   liqdem run UC1-cyclic --q-amp 50 --max-cycles 20 --out data/mine
   liqdem info data/ci/UC3.nc
   liqdem validate data/ci/UC3.nc
+"""
+
+CAMPAIGN_EPILOG = """example SPEC (campaign.yaml):
+  name: uc1_cyclic_csr
+  out: runs/uc1_cyclic_csr        # relative to the SPEC file's directory
+  grid:                           # lists for any of: test, seed, scale, q_amp_kpa, mu_prep
+    test: [UC1-cyclic]
+    seed: [1, 2, 3]
+    scale: [ci]
+    q_amp_kpa: [40, 50, 60]       # CSR = q_amp / (2 p0)
+  overrides:                      # optional: max_cycles, axial_strain_max, n_particles, p0_kpa, lever_arm
+    max_cycles: 20
+
+the same in TOML (campaign.toml):
+  name = "uc1_cyclic_csr"
+  out = "runs/uc1_cyclic_csr"
+  [grid]
+  test = ["UC1-cyclic"]
+  seed = [1, 2, 3]
+  scale = ["ci"]
+  q_amp_kpa = [40, 50, 60]
+  [overrides]
+  max_cycles = 20
+
+  liqdem campaign campaign.yaml --workers 2
+  liqdem campaign campaign.yaml --scheduler tcp://SCHEDULER-HOST:8786
 """
 
 
@@ -68,6 +94,18 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("file", type=Path)
     p = sub.add_parser("validate", help="check a file against the schema in data_schema/")
     p.add_argument("file", type=Path)
+    p = sub.add_parser("campaign", help="run a grid of cases on dask.distributed (resumable)",
+                       description="Run every case of the grid in SPEC (YAML or TOML) as an independent task on "
+                                   "dask.distributed; each case writes OUT/cases/<key>/<test>.nc, finished cases "
+                                   "are skipped on re-run, failures are listed in OUT/failures.json (exit 1), "
+                                   "and the summaries are combined into OUT/<name>.nc (grid names as dimensions).",
+                       epilog=CAMPAIGN_EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("spec", type=Path, help="campaign spec file (.yaml, .yml or .toml)")
+    p.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                   help="address of a running dask scheduler, e.g. tcp://host:8786 (default: a LocalCluster here)")
+    p.add_argument("--workers", type=int, default=2, metavar="N",
+                   help="worker processes of the LocalCluster, one thread each (default: 2)")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
     return ap
 
 
@@ -206,6 +244,16 @@ def _cmd_validate(args):
     return 0
 
 
+def _cmd_campaign(args):
+    from .campaign import run_campaign
+    r = run_campaign(args.spec, scheduler=args.scheduler, workers=args.workers, quiet=args.quiet)
+    print(f"campaign: {r['total']} cases, {r['run']} run, {r['skipped']} skipped (done before), "
+          f"{r['failed']} failed -> {r['dataset']}")
+    for f in r["failures"]:
+        print(f"  failed {f['key']}: {f['error']}", file=sys.stderr)
+    return 1 if r["failed"] else 0
+
+
 def main(argv=None) -> int:
     args = build_parser().parse_args(argv)
     import numba
@@ -223,7 +271,7 @@ def main(argv=None) -> int:
         return 2
     try:
         return {"prepare": _cmd_prepare, "run": _cmd_run, "info": _cmd_info,
-                "validate": _cmd_validate}[args.command](args)
+                "validate": _cmd_validate, "campaign": _cmd_campaign}[args.command](args)
     except (ParameterError, SchemaError) as exc:
         print(f"liqdem: {exc}", file=sys.stderr)
         return 2

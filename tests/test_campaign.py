@@ -1,0 +1,81 @@
+"""Campaigns on dask.distributed: a grid of cases, one failing, resumable, combined into one Dataset."""
+
+import json
+import multiprocessing
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from liqdem.campaign import load_spec, parse_spec, run_campaign
+from liqdem.cli import main
+from liqdem.params import ParameterError
+from liqdem.schema import validate_file
+
+SPEC = """\
+name: tiny
+out: out
+grid:
+  test: [UC1]
+  seed: [1, 2]
+  scale: [ci]
+  mu_prep: [0.143, -1]
+overrides:
+  n_particles: 200
+  axial_strain_max: 0.01
+"""
+
+
+def test_campaign_runs_fails_one_resumes_and_combines(tmp_path):
+    spec = tmp_path / "c.yaml"
+    spec.write_text(SPEC)
+    r = run_campaign(spec, workers=2, quiet=True)
+    assert (r["total"], r["run"], r["skipped"], r["failed"]) == (4, 2, 0, 2)
+    assert all("ParameterError" in f["error"] and "mu_prep" in f["error"] for f in r["failures"])
+    assert {f["mu_prep"] for f in r["failures"]} == {-1.0}
+    assert len(json.loads((tmp_path / "out" / "failures.json").read_text())) == 2
+    for s in (1, 2):
+        assert validate_file(tmp_path / "out" / "cases" / f"test=UC1__seed={s}__scale=ci__mu_prep=0.143" / "UC1.nc") == []
+    ds = xr.load_dataset(r["dataset"])
+    assert dict(ds.sizes) == {"test": 1, "seed": 2, "scale": 1, "mu_prep": 2}
+    ok = ds.sel(test="UC1", scale="ci", mu_prep=0.143)
+    assert np.all(ok["status"].values == 0) and np.all(ok["q_peak"].values > 0)
+    assert np.all(ok["n_particles"].values == 200)
+    bad = ds.sel(mu_prep=-1.0)
+    assert np.all(bad["status"].values == 1) and np.all(np.isnan(bad["q_peak"].values))
+    assert ds["q_peak"].attrs["units"] == "Pa" and ds["void_ratio_before_shear"].attrs["units"] == "1"
+    # re-run: the finished cases are skipped, the failed ones fail again, nothing else runs
+    r2 = run_campaign(spec, workers=2, quiet=True)
+    assert (r2["run"], r2["skipped"], r2["failed"]) == (0, 2, 2)
+    assert not multiprocessing.active_children()
+
+
+def test_spec_errors_name_the_field(tmp_path):
+    base = {"name": "x", "out": "o", "grid": {"seed": [1]}}
+    for bad, field in [({"grid": {"seeds": [1]}}, "grid.seeds"), ({"grid": {"test": ["UC9"]}}, "grid.test"),
+                       ({"grid": {"seed": [1, 1]}}, "grid.seed"), ({"name": "a b"}, "name"),
+                       ({"overrides": {"n_particles": 0}}, "overrides.n_particles"),
+                       ({"grid": {"test": ["UC1"], "q_amp_kpa": [50]}}, "grid.q_amp_kpa"),
+                       ({"out": None}, "out")]:
+        with pytest.raises(ParameterError, match=field.replace(".", r"\.")):
+            parse_spec({**base, **bad})
+    toml = tmp_path / "c.toml"
+    toml.write_text('name = "t"\nout = "o"\n[grid]\nseed = [1, 2]\nq_amp_kpa = [50, 60]\ntest = ["UC1-cyclic"]\n')
+    s = load_spec(toml)
+    assert s.out == tmp_path / "o" and len(s.cases()) == 4 and list(s.grid) == ["test", "seed", "q_amp_kpa"]
+
+
+def test_campaign_help_has_an_example(capsys):
+    with pytest.raises(SystemExit) as e:
+        main(["campaign", "--help"])
+    assert e.value.code == 0
+    out = capsys.readouterr().out
+    for s in ("--scheduler", "--workers", "--quiet", "grid:", "q_amp_kpa", "[grid]"):
+        assert s in out
+
+
+def test_bad_spec_exits_2(tmp_path, capsys):
+    spec = tmp_path / "c.yaml"
+    spec.write_text("name: x\nout: o\ngrid: {scale: [huge]}\n")
+    assert main(["campaign", str(spec), "--quiet"]) == 2
+    assert "grid.scale" in capsys.readouterr().err
