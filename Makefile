@@ -21,7 +21,7 @@ STAMP     := $(VENV)/.stamp
 DATA_DIR   = data/$(SCALE)
 
 # ---- environment for every recipe ---------------------------------------------
-export NUMBA_CACHE_DIR ?= $(CURDIR)/.numba_cache
+export LIQDEM_CACHE ?= $(CURDIR)/.numba_cache
 export NUMBA_THREADING_LAYER ?= omp
 export MPLBACKEND := Agg
 export PYTHONHASHSEED := 0
@@ -55,7 +55,7 @@ help:
 	  "PYTEST_ARGS [$(PYTEST_ARGS)]" "extra pytest arguments, e.g. PYTEST_ARGS='-m \"not slow\"'" \
 	  "BENCH_ARGS [$(BENCH_ARGS)]" "extra arguments for bench/run_bench.py" \
 	  "PYTHON" "Python 3.11 that creates .venv [$(PYTHON)]" \
-	  "NUMBA_CACHE_DIR" "compiled-kernel cache [$(NUMBA_CACHE_DIR)]" \
+	  "LIQDEM_CACHE" "compiled-kernel cache base, one folder per kernel-source hash [$(LIQDEM_CACHE)]" \
 	  "NUMBA_THREADING_LAYER" "numba threading layer [$(NUMBA_THREADING_LAYER)]"
 
 # ---- the virtual environment ---------------------------------------------------

@@ -9,9 +9,32 @@ set): on a quiet 2-core machine this costs ~1 %, but when another process holds 
 spinning threads made a 2-thread run 2× slower than passive ones (measured at N = 13 528).
 """
 
+import hashlib as _hashlib
 import os as _os
+from pathlib import Path as _Path
 
 __version__ = "0.1.0"
+
+
+def _set_numba_cache():
+    """Key numba's on-disk cache by the kernels' source.
+
+    numba invalidates a cached function only when *its own* file changes, so a kernel that calls
+    a kernel from another file (the stepper calls the pair kernel) would keep running stale code
+    after an edit.  A cache directory per hash of all jitted sources avoids that.  An explicit
+    ``NUMBA_CACHE_DIR`` is respected; ``LIQDEM_CACHE`` (default ``~/.cache/liqdem``) is the base.
+    """
+    if _os.environ.get("NUMBA_CACHE_DIR"):
+        return
+    here = _Path(__file__).resolve().parent
+    h = _hashlib.sha1()
+    for f in sorted((here / "kernels").glob("*.py")) + [here / "packing.py"]:
+        h.update(f.read_bytes())
+    base = _Path(_os.environ.get("LIQDEM_CACHE") or _Path.home() / ".cache" / "liqdem")
+    _os.environ["NUMBA_CACHE_DIR"] = str(base / f"numba-{h.hexdigest()[:12]}")
+
+
+_set_numba_cache()
 
 
 def _pin_threading_layer():
