@@ -41,6 +41,7 @@ from dataclasses import dataclass, field
 from itertools import product
 from pathlib import Path
 
+from .ncio import write_atomic
 from .params import ParameterError
 
 GRID_NAMES = ("test", "seed", "scale", "q_amp_kpa", "mu_prep")
@@ -333,14 +334,7 @@ def combine(spec: Spec, failed=frozenset()):
 
 
 def _write_nc(ds, path: Path):
-    tmp = path.with_name(f".{path.name}.tmp{os.getpid()}")
-    try:
-        ds.to_netcdf(tmp, engine="netcdf4")
-        os.replace(tmp, path)
-    finally:
-        if tmp.exists():
-            tmp.unlink()
-    return path
+    return write_atomic(ds, path)
 
 
 def _write_json(path: Path, obj):

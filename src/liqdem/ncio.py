@@ -96,6 +96,28 @@ def _fsync_dir(directory: Path) -> None:
         os.close(fd)
 
 
+def write_atomic(ds: xr.Dataset, path: str | os.PathLike, encoding: dict | None = None) -> Path:
+    """Write ``ds`` to ``path`` without validation, atomically: ``<path>.tmp-<pid>`` in the same
+    directory, fsync, ``os.replace``.  On any error the temporary file is removed and an existing
+    ``path`` is left untouched."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f"{path.name}.tmp-{os.getpid()}")
+    try:
+        ds.to_netcdf(tmp, engine="netcdf4", format="NETCDF4", encoding=encoding)
+        with open(tmp, "rb") as fh:
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        try:
+            tmp.unlink()
+        except FileNotFoundError:
+            pass
+        raise
+    _fsync_dir(path.parent)
+    return path
+
+
 def write_dataset(ds: xr.Dataset, path: str | os.PathLike, kind: str) -> xr.Dataset:
     """Validate ``ds`` as a ``kind`` file and write it atomically to ``path``.
 
@@ -115,20 +137,7 @@ def write_dataset(ds: xr.Dataset, path: str | os.PathLike, kind: str) -> xr.Data
     violations = validate_dataset(out, kind)
     if violations:
         raise SchemaError(violations, str(path))
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f"{path.name}.tmp-{os.getpid()}")
-    try:
-        out.to_netcdf(tmp, engine="netcdf4", format="NETCDF4", encoding=_encoding(out))
-        with open(tmp, "rb") as fh:
-            os.fsync(fh.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            tmp.unlink()
-        except FileNotFoundError:
-            pass
-        raise
-    _fsync_dir(path.parent)
+    write_atomic(out, path, encoding=_encoding(out))
     return out
 
 

@@ -10,7 +10,6 @@ resumable run it writes, at chosen checks, the simulation as a *sample* file
 from __future__ import annotations
 
 import json
-import os
 from pathlib import Path
 
 import numpy as np
@@ -18,6 +17,7 @@ import xarray as xr
 
 from ..checkpoint import load_sample, save_sample
 from ..measure import contact_arrays
+from ..ncio import write_atomic
 
 SCALARS = ("time", "step", "dt", "axial_strain", "radial_strain", "volumetric_strain", "shear_strain",
            "p", "q", "sigma_axial", "sigma_radial", "void_ratio", "coordination_number",
@@ -125,13 +125,7 @@ def save_partial(out: Path, sim, rec: Recorder, state: dict, seed: int):
     ds = rec.to_partial()
     ds.attrs["state"] = json.dumps(state)
     ds.attrs["step"] = int(sim.step)
-    tmp = part.with_name(part.name + f".tmp-{os.getpid()}")
-    try:
-        ds.to_netcdf(tmp, engine="netcdf4")
-        os.replace(tmp, part)
-    finally:
-        if tmp.exists():
-            tmp.unlink()
+    write_atomic(ds, part)
 
 
 def load_partial(out: Path):
