@@ -336,6 +336,8 @@ def summary(ds: xr.Dataset) -> dict:
            "records": int(q.size), "q_peak": float(q.max()), "p_final": float(p[-1]),
            "q_final": float(q[-1]), "axial_strain_final": float(ds["axial_strain"].values[-1]),
            "end_reason": ds.attrs.get("end_reason", "")}
+    if "void_ratio_interior" in ds:
+        out["void_ratio_interior_before_shear"] = float(ds["void_ratio_interior"].values[0])
     ipk = int(np.argmax(q))
     after = q[ipk:]
     out["q_min_after_peak"] = float(after.min())

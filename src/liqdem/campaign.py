@@ -58,6 +58,7 @@ OVERRIDES = ("max_cycles", "axial_strain_max", "n_particles", "p0_kpa", "lever_a
              "mu_prep_source", "initial_solid_fraction", "wall_friction")
 SUMMARY_VARS = {  # name: (units, long_name)
     "void_ratio_before_shear": ("1", "void ratio before shear (e0)"),
+    "void_ratio_interior_before_shear": ("1", "void ratio of the interior region before shear (walls only)"),
     "q_peak": ("Pa", "peak deviator stress"),
     "q_min_after_peak": ("Pa", "minimum deviator stress after the peak"),
     "q_final": ("Pa", "final deviator stress"),
@@ -68,6 +69,10 @@ SUMMARY_VARS = {  # name: (units, long_name)
     "initial_liquefaction_cycle": ("1", "cycle of initial liquefaction (-1: none or monotonic)"),
     "cycles": ("1", "number of load cycles"),
 }
+RESPONSES = ("dilates", "qss_then_dilation", "softens", "flows")
+"""Response types of a monotonic test (:func:`liqdem.calibration.classify`), in the order of the
+``response`` variable's flag values: dilative; quasi-steady state then dilation; softening without
+flow; flow to p' ≈ 0 (static liquefaction)."""
 COORD_ATTRS = {"test": ("", "test id"), "seed": ("1", "seed of the random cloud"),
                "scale": ("", "sample scale"), "q_amp_kpa": ("kPa", "cyclic deviator amplitude (CSR x 2 p0)"),
                "mu_prep": ("1", "friction during the compression to 20 kPa"),
@@ -386,6 +391,7 @@ def combine(spec: Spec, failed=frozenset()):
     """The combined Dataset of a campaign from its case files (NaN where missing or failed)."""
     import numpy as np, xarray as xr  # noqa: E401
     from .api import summary
+    from .calibration import classify
     from .schema import open_checked
     dims = list(spec.grid) or ["test"]
     coords = {n: list(spec.grid.get(n, (GRID_DEFAULTS[n],))) for n in dims}
@@ -393,6 +399,7 @@ def combine(spec: Spec, failed=frozenset()):
     data = {v: np.full(shape, np.nan) for v in SUMMARY_VARS}
     status = np.full(shape, 2, dtype=np.int8)
     end = np.full(shape, "", dtype=object)
+    response = np.full(shape, -1, dtype=np.int8)
     for pt in spec.cases():
         key = spec.key(pt)
         idx = tuple(coords[n].index(pt[n]) for n in dims)
@@ -407,6 +414,9 @@ def combine(spec: Spec, failed=frozenset()):
             if s.get(v) is not None:
                 data[v][idx] = float(s[v])
         end[idx] = str(s.get("end_reason", ""))
+        if ds.attrs.get("protocol") == "monotonic":
+            response[idx] = RESPONSES.index(classify(ds["q"].values, ds["p"].values,
+                                                     ds["axial_strain"].values)["classification"])
         status[idx] = 0
     out = xr.Dataset(coords={n: (n, np.array(coords[n], dtype=object if n in ("test", "scale") else None))
                              for n in dims})
@@ -417,6 +427,10 @@ def combine(spec: Spec, failed=frozenset()):
     out["status"] = (dims, status, {"units": "1", "long_name": "case status", "flag_values": np.array([0, 1, 2], np.int8),
                                      "flag_meanings": "done failed missing"})
     out["end_reason"] = (dims, end, {"long_name": "why the test ended"})
+    out["response"] = (dims, response, {
+        "units": "1", "long_name": "type of the undrained monotonic response (liqdem.calibration.classify)",
+        "flag_values": np.arange(len(RESPONSES), dtype=np.int8), "flag_meanings": " ".join(RESPONSES),
+        "_FillValue": np.int8(-1)})
     from .ncio import provenance
     out.attrs.update({"kind": "campaign", "title": f"liqdem campaign {spec.name}", "Conventions": "CF-1.8",
                       "campaign_spec": json.dumps({"name": spec.name, "grid": {k: list(v) for k, v in spec.grid.items()},

@@ -400,7 +400,8 @@ class SquareWaveDeviator:
     sign·(1 + overshoot)·q_amplitude and the target switches sign when ±q_amplitude is reached.
 
     ``sign`` = +1 is the compression half of a cycle, −1 the extension half.  Units: Pa, s-1, m,
-    kg m-3; the rate cap is max(min_rate, I·√(p'/ρ)/d50) (see :meth:`AxisControl.deviator`).
+    kg m-3; the rate cap is I·√(p'/ρ)/d50 before initial liquefaction and max(min_rate, I·√(p'/ρ)/d50)
+    after it (see :meth:`AxisControl.deviator` and :meth:`control`).
     """
 
     q_amplitude: float
@@ -415,11 +416,12 @@ class SquareWaveDeviator:
     walls: bool = False
     """Control the walls of a wall-bounded specimen (:class:`WallControl`) instead of the periodic cell."""
 
-    def control(self, sign: int) -> CellControl:
-        """The cell (or wall) control of the half cycle ``sign``."""
+    def control(self, sign: int, floor: bool = False) -> CellControl:
+        """The cell (or wall) control of the half cycle ``sign``; the rate floor ``min_rate`` only
+        with ``floor`` (after initial liquefaction: before it the inertial-number cap alone holds)."""
         return (WallControl if self.walls else CellControl).undrained(AxisControl.deviator(
             sign * self.q_amplitude * (1.0 + self.overshoot), self.gain, self.max_rate, self.p_ref,
-            self.inertial_number, self.d50, self.density, self.min_rate))
+            self.inertial_number, self.d50, self.density, self.min_rate if floor else 0.0))
 
     def stop(self, sign: int) -> tuple[str, float]:
         """The stop condition that ends the half cycle ``sign`` (its amplitude reached)."""

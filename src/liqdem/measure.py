@@ -159,7 +159,7 @@ def interior(sim, c=None, margin_d50: float = INTERIOR_MARGIN_D50) -> dict:
     c = contact_arrays(sim) if c is None else c
     x = sim.positions
     pos = sim.walls.pos
-    inset = margin_d50 * 2.0 * float(np.median(sim.radius))
+    inset = margin_d50 * sim.d50
     lo, hi = pos[0::2] + inset, pos[1::2] - inset
     if np.any(hi <= lo):
         return {"p": math.nan, "q": math.nan, "void_ratio": math.nan}
@@ -252,7 +252,7 @@ def measure(sim) -> Measurements:
         ufr = float("nan")
     rate = float(-sim.vgrad[2, 2])
     rho = sim.material.density * sim.integration.density_scale
-    d50 = 2.0 * float(np.median(sim.radius))
+    d50 = sim.d50
     if sim.walls.active:
         lk, ref = sim.box_lengths, sim.walls.pos_ref
         rate = float(sim.walls.vel[4] + sim.walls.vel[5]) / float(lk[2])

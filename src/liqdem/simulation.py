@@ -38,6 +38,7 @@ from .kernels.state import (I_RATIO, I_STEP, I_WHERE, T_DT, T_P, T_Q, T_TIME, Ce
 from .tables import PairTable, PhaseTimes
 from .kernels.walls import NWB, box_lengths, reduce_wall_blocks, wall_forces
 from .kernels.stepper import NONFINITE, OVERLAP, REBUILD, STOPPED, advance
+from .packing import mass_median_diameter
 from .params import Integration, Material, ParameterError
 
 
@@ -139,6 +140,12 @@ class Simulation:
     def boundary(self) -> str:
         """"walls" for a wall-bounded specimen, else "periodic"."""
         return "walls" if self.walls.active else "periodic"
+
+    @property
+    def d50(self) -> float:
+        """Mass-median diameter of the particles (m): half the solid mass is in smaller spheres
+        (Table 1's d50; used in the inertial number and the interior region's inset)."""
+        return mass_median_diameter(2.0 * self.particles.radius)
 
     # ------------------------------------------------------------------ parameters
     @property
@@ -301,30 +308,12 @@ class Simulation:
 
     def omega2(self, r1: float, r2: float, overlap: float) -> float:
         """ω² (s-2) of the stiffest mode of a pair of radii r1, r2 (m) at ``overlap`` (m), with the
-        masses of this simulation's density.
-
-        The formula of :func:`~liqdem.kernels.contact_law.stiffest_mode`, written out here in Python
-        on purpose: the compiled helper (:func:`~liqdem.kernels.contact_law.pair_omega2`) gives the same
-        value to a few ulp, but a different last bit would change the reference time step and so every
-        trajectory.  It is kept until the next intended change of results; ``tests/physics/
-        test_contact_law.py::test_time_step_formula_matches_the_contact_law`` keeps the two equal.
-        """
-        m = self._material
+        masses of this simulation's density: the contact law's own
+        :func:`~liqdem.kernels.contact_law.pair_omega2`, so the time step and the law cannot disagree."""
         scale = self._integration.density_scale
-        rstar = r1 * r2 / (r1 + r2)
-        a = math.sqrt(rstar * overlap)
-        kn = 2.0 * m.effective_modulus * a
-        ks = 4.0 * m.shear_modulus * a / (2.0 - m.poisson_ratio)
-        ms = [m.density * scale * 4.0 / 3.0 * math.pi * r ** 3 for r in (r1, r2)]
-        ins = [0.4 * mm * r ** 2 for mm, r in zip(ms, (r1, r2))]
-        l1, l2 = r1 - overlap / 2, r2 - overlap / 2
-        om = max(kn * (1 / ms[0] + 1 / ms[1]),
-                 ks * (1 / ms[0] + 1 / ms[1] + l1 * l1 / ins[0] + l2 * l2 / ins[1]))
-        rr = m.rolling
-        if rr is not None and rr.stiffness_coefficient > 0:
-            r2r = {"ri_rj": r1 * r2, "r_star": rstar ** 2, "r_tilde": 4 * rstar ** 2}[rr.radius]
-            om = max(om, rr.stiffness_coefficient * ks * r2r * (1 / ins[0] + 1 / ins[1]))
-        return om
+        m1, m2 = (self._material.density * scale * (4.0 / 3.0) * math.pi * r ** 3 for r in (r1, r2))
+        return float(pair_omega2(r1, r2, overlap, 1.0 / m1 + 1.0 / m2, 1.0 / (0.4 * m1 * r1 ** 2),
+                                 1.0 / (0.4 * m2 * r2 ** 2), self.contact_params))
 
     def _om2_ref(self) -> float:
         rmin = float(self.radius.min())

@@ -182,7 +182,9 @@ def test_contact_history_dropped_when_contact_opens_right_after_a_rebuild(how, t
 @pytest.mark.parametrize("r2, rel", [(R, 1e-2), (0.8 * R, 3e-3), (1.2 * R, 1e-4)])
 @pytest.mark.parametrize("density_scale", [1.0, 7.3])
 def test_time_step_formula_matches_the_contact_law(radius, r2, rel, density_scale):
-    """Simulation.omega2 (the automatic time step's reference) is the contact law's stiffest mode."""
+    """Simulation.omega2 (the automatic time step's reference) is the contact law's stiffest mode, and
+    that mode is the formula of the model chapter (normal, tangential with the lever arms, rolling),
+    written out here independently."""
     import math
 
     from liqdem.kernels.contact_law import pair_omega2
@@ -192,7 +194,15 @@ def test_time_step_formula_matches_the_contact_law(radius, r2, rel, density_scal
     inertia = 0.4 * m * np.array([R, r2]) ** 2
     want = pair_omega2(R, r2, rel * R, 1 / m[0] + 1 / m[1], 1 / inertia[0], 1 / inertia[1], sim.contact_params)
     assert want > 0.0
-    assert sim.omega2(R, r2, rel * R) == pytest.approx(want, rel=1e-14)
+    assert sim.omega2(R, r2, rel * R) == want
+    rstar, delta = R * r2 / (R + r2), rel * R
+    a = math.sqrt(rstar * delta)
+    kn, ks = 2.0 * mat.effective_modulus * a, 4.0 * mat.shear_modulus * a / (2.0 - mat.poisson_ratio)
+    l1, l2 = R - delta / 2, r2 - delta / 2
+    om = max(kn * (1 / m[0] + 1 / m[1]), ks * (1 / m[0] + 1 / m[1] + l1 * l1 / inertia[0] + l2 * l2 / inertia[1]))
+    r2r = {"ri_rj": R * r2, "r_star": rstar ** 2, "r_tilde": 4 * rstar ** 2}[radius]
+    om = max(om, mat.rolling.stiffness_coefficient * ks * r2r * (1 / inertia[0] + 1 / inertia[1]))
+    assert want == pytest.approx(om, rel=1e-14)
 
 
 def test_sliding_and_rolling_flags_come_from_the_stored_state():

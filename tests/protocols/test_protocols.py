@@ -109,3 +109,47 @@ def test_walled_specimen_runs_end_to_end_and_writes_valid_files(workdir, test):
     assert ds["p_love_weber"].values[0] == pytest.approx(ds["p"].values[0], rel=1e-2)
     # the interior is denser than the box as a whole (the loose wall zone)
     assert ds["void_ratio_interior"].values[0] < ds["void_ratio"].values[0]
+
+
+def test_cyclic_rate_is_capped_by_the_inertial_number_until_initial_liquefaction(workdir):
+    """Up to initial liquefaction the cyclic loading runs at I ≤ the cap (the floor min_rate is off);
+    the floor switches on at the check where a criterion is first met (issue 11, item 4)."""
+    c = _case("UC1-cyclic", q_amp=80e3, max_cycles=6)
+    cfg = c.cyclic
+    ds = api.run_case(c, workdir / "cyclic-floor", checkpoint_every_s=None)
+    assert ds.attrs["initial_liquefaction_cycle"] > 0, "this loose, strongly loaded sample should liquefy"
+    p0 = ds["p"].values[0]
+    ea, p, cyc, inum = (ds[k].values for k in ("axial_strain", "p", "cycle", "inertial_number"))
+    met = np.zeros(ea.size, bool)          # a criterion holds within the record's cycle, up to it
+    for k in np.unique(cyc):
+        idx = np.nonzero(cyc == k)[0]
+        da = np.maximum.accumulate(ea[idx]) - np.minimum.accumulate(ea[idx])
+        met[idx] = (np.minimum.accumulate(p[idx]) <= (1 - cfg.ru_liquefied) * p0) | (da >= cfg.da_liquefied)
+    first = int(np.argmax(met))
+    assert met[first] and first > 5
+    before = inum[1:first]                  # record 0 is at rest
+    # the control law uses the stress of the previous step, so the measured I may exceed the cap slightly
+    assert before.max() <= 1.05 * cfg.inertial_number, before.max()
+    # after it, the floor holds: the sample flows at ≥ min_rate where the cap alone would be slower
+    after = slice(first + 1, None)
+    rate_after = np.abs(np.gradient(ea, ds["time"].values))[after]
+    assert np.any(inum[after] > 2 * cfg.inertial_number) or rate_after.max() >= 0.9 * cfg.min_rate
+
+
+def test_square_wave_floor_and_liquefaction_check():
+    """SquareWaveDeviator's floor is off unless asked for; CyclicState.liquefied_now is close_cycle's test."""
+    from liqdem.control import SquareWaveDeviator
+    from liqdem.protocols.undrained import CyclicConfig, CyclicState
+    w = SquareWaveDeviator(60e3, 0.25, 50.0, 50.0, 1e5, 1e-3, 1.7e-4, 2650.0, 20.0)
+    assert w.control(1).z.min_rate == 0.0 and w.control(-1, floor=True).z.min_rate == 20.0
+    cfg = CyclicConfig()
+    st = CyclicState(p0=1e5, p_min=6e3, ea_max=0.02, ea_min=-0.02)
+    assert not st.liquefied_now(cfg)
+    st.p_min = 4.9e3
+    assert st.liquefied_now(cfg)
+    st.close_cycle(cfg)
+    assert st.initial_liquefaction_cycle == 1 and st.liquefaction_cycle_ru == 1 and st.liquefaction_cycle_da < 0
+    st2 = CyclicState(p0=1e5, p_min=50e3, ea_max=0.03, ea_min=-0.021)
+    assert st2.liquefied_now(cfg)
+    st2.close_cycle(cfg)
+    assert st2.liquefaction_cycle_da == 1

@@ -9,7 +9,7 @@ Stages (each a :class:`~liqdem.protocols.servo.StageResult`):
 3. ``rearrangement`` – friction-free rearrangement at fixed cell until the kinetic energy has
    decayed (``rearrange_steps``);
 4. ``compression_low`` – μ = μ_prep (0.12 / 0.18 / 0.20 for UC1 / UC2 / UC3), isotropic servo to
-   ``p_low`` (20 kPa) until every normal stress is within ``stress_tol`` and the unbalanced-force
+   ``p_low`` (20 kPa), its rate limited by ``inertial_number`` (:func:`compression_rate`), until every normal stress is within ``stress_tol`` and the unbalanced-force
    ratio below ``ufr_tol``;
 5. ``compression_high`` – μ = ``mu_final`` (0.32), isotropic servo to ``p_high`` (100 kPa), same criteria.
 
@@ -62,7 +62,10 @@ class PreparationConfig(Declared):
                                  doc="Steps of friction-free rearrangement after the expansion.")
     servo_gain: float = param(5.0, "s-1", gt=0.0,
                               doc="Normalised servo gain: ε̇ = gain·(σ_target − σ)/σ_target.")
-    servo_max_rate: float = param(30.0, "s-1", gt=0.0, doc="Largest servo strain rate.")
+    inertial_number: float = param(1e-3, "1", gt=0.0, le=0.1,
+                                   doc="Inertial number of each compression at its target stress: the servo's "
+                                       "largest strain rate is I·√(σ_target/ρ)/d50 (d50 the mass median), "
+                                       "≈ 16 s-1 to 20 kPa and 36 s-1 to 100 kPa at I = 1e-3.")
     stress_tol: float = param(0.005, "1", gt=0.0, le=1.0, doc="Relative tolerance on each normal stress.")
     ufr_tol: float = param(1e-4, "1", gt=0.0, doc="Largest unbalanced-force ratio at convergence.")
     max_stage_steps: int = param(400_000, "steps", ge=1, integer=True,
@@ -115,6 +118,14 @@ def _cloud(cfg, material, integration, seed):
     return sim, cfg.shrink * f
 
 
+def compression_rate(cfg: PreparationConfig, target: float, sim: Simulation) -> float:
+    """Largest strain rate (s-1) of a compression to ``target`` (Pa): ε̇ = I·√(σ_target/ρ)/d50, the
+    inertial number ``cfg.inertial_number`` stated at the target stress, ρ the (scaled) particle
+    density and d50 the sample's mass-median diameter."""
+    rho = sim.material.density * sim.integration.density_scale
+    return cfg.inertial_number * float(np.sqrt(target / rho)) / sim.d50
+
+
 def prepare(cfg: PreparationConfig, material: Material, integration: Integration, seed: int,
             progress=None) -> PreparedSample:
     """Run all preparation stages; ``progress(stage_name, steps, measurements)`` is optional."""
@@ -141,10 +152,11 @@ def prepare(cfg: PreparationConfig, material: Material, integration: Integration
     for name, mu, target in (("compression_low", cfg.mu_prep, cfg.p_low),
                              ("compression_high", cfg.mu_final, cfg.p_high)):
         sim.material = sim.material.replace(friction=mu)
+        rate = compression_rate(cfg, target, sim)
         if sim.walls.active:  # PFC's wall servo
-            sim.control = WallControl.isotropic_servo(target, cfg.wall_servo_gain, cfg.servo_max_rate)
+            sim.control = WallControl.isotropic_servo(target, cfg.wall_servo_gain, rate)
         else:
-            sim.control = isotropic(target, cfg.servo_gain, cfg.servo_max_rate)
+            sim.control = isotropic(target, cfg.servo_gain, rate)
         out.stages.append(run_until(
             sim, name, lambda m, t=target: stress_converged(m, t, cfg.stress_tol, cfg.ufr_tol),
             cfg.max_stage_steps, cfg.check_every, prog(name)))

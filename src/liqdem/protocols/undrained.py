@@ -8,7 +8,8 @@ the axial axis z:
   up to ``axial_strain_max`` or until p' < ``p_liquefied``;
 * cyclic – a deviator servo whose target switches between +q_amp and −q_amp each time
   the current one is reached (square-wave control with an ``overshoot`` so the switch
-  happens at a finite rate), the rate capped by the inertial number.  Cycle 1 starts with
+  happens at a finite rate), the rate capped by the inertial number I·√(p'/ρ)/d50 (d50 the
+  mass median) up to initial liquefaction, and not below ``min_rate`` after it.  Cycle 1 starts with
   the first compression; a cycle is a compression and an extension half.  Initial
   liquefaction is the first cycle in which r_u ≥ ``ru_liquefied`` or DA ≥ ``da_liquefied``.
 
@@ -66,10 +67,10 @@ class CyclicConfig(Declared):
     gain: float = param(50.0, "s-1", gt=0.0, doc="Deviator servo gain, normalised by p'0.")
     inertial_number: float = param(1e-3, "1", ge=0.0, le=0.1, doc="Cap on the axial strain rate through I.")
     min_rate: float = param(20.0, "s-1", ge=0.0,
-                            doc="The rate cap never falls below this: once liquefied (p' → 0) the sample flows at "
-                                "this rate until it regains strength, which keeps the post-liquefaction cycles "
-                                "affordable (the inertial number is then large by definition; the cycles before "
-                                "liquefaction run at I ≤ 1e-3).")
+                            doc="Rate floor after initial liquefaction only: once a criterion is met (p' → 0) the "
+                                "sample flows at no less than this rate until it regains strength, which keeps the "
+                                "post-liquefaction cycles affordable (the inertial number is then large by "
+                                "definition). Up to initial liquefaction the cap I·√(p'/ρ)/d50 alone holds.")
     max_rate: float = param(50.0, "s-1", gt=0.0, doc="Highest axial strain rate.")
     max_cycles: int = param(30, "cycles", ge=1, integer=True, doc="Stop after this many cycles.")
     extra_cycles: int = param(2, "cycles", ge=0, integer=True, doc="Cycles run after the one of initial liquefaction.")
@@ -136,6 +137,9 @@ class CyclicState:
     liquefaction_cycle_ru: int = -1
     liquefaction_cycle_da: int = -1
     """The first cycle meeting each criterion alone (−1: none yet)."""
+    rate_floor: bool = False
+    """True from the check at which a liquefaction criterion is first met within a cycle: from then on
+    the rate cap has the floor ``CyclicConfig.min_rate``."""
     end: str = ""
     """Why the test ended: "liquefied", "max_cycles" or "axial_strain_limit"; "" while running."""
 
@@ -147,6 +151,12 @@ class CyclicState:
 
     def table(self) -> dict:
         return {k: getattr(self, k) for k in self.TABLE}
+
+    def liquefied_now(self, cfg: "CyclicConfig") -> bool:
+        """Whether the current cycle already meets a liquefaction criterion (what :meth:`close_cycle`
+        will record for it)."""
+        return (self.p_min <= (1.0 - cfg.ru_liquefied) * self.p0
+                or self.ea_max - self.ea_min >= cfg.da_liquefied)
 
     def close_cycle(self, cfg: "CyclicConfig"):
         """Append the current cycle to the table and apply the liquefaction criteria."""
@@ -175,7 +185,8 @@ def _records(sim, extra=()) -> Recorder:
 
 
 def _d50(sim) -> float:
-    return 2.0 * float(np.median(sim.radius))
+    """Mass-median diameter of the sample (m), the d50 of Table 1, used in the inertial number."""
+    return sim.d50
 
 
 def _rho(sim) -> float:
@@ -295,12 +306,15 @@ def run_cyclic(sim, cfg: CyclicConfig, *, checkpoint_to=None, checkpoint_every_s
         state.p_min = min(state.p_min, m.p)
         if reached and cfg.snapshot_every_reversal:
             rec.snapshot(sim)
+        if not state.rate_floor and state.liquefied_now(cfg):
+            state.rate_floor = True  # initial liquefaction: from here on the rate floor holds
+            sim.control = wave.control(state.sign, floor=True)
         if abs(m.axial_strain) > cfg.axial_strain_limit:
             state.close_cycle(cfg)
             state.end = "axial_strain_limit"
         elif reached and sign > 0:
             state.sign = -1
-            sim.control = wave.control(-1)
+            sim.control = wave.control(-1, floor=state.rate_floor)
         elif reached:
             state.close_cycle(cfg)
             liq = state.initial_liquefaction_cycle
@@ -313,7 +327,7 @@ def run_cyclic(sim, cfg: CyclicConfig, *, checkpoint_to=None, checkpoint_every_s
                 state.sign = 1
                 state.ea_max = state.ea_min = m.axial_strain
                 state.p_min = m.p
-                sim.control = wave.control(1)
+                sim.control = wave.control(1, floor=state.rate_floor)
         if progress is not None:
             progress(state.cycle, m)
         ck.maybe(sim, rec, state)
