@@ -113,10 +113,17 @@ book-only: $(STAMP)
 
 # The "Beyond the paper" chapter reads the compact files in book/data/beyond/ (tracked in git),
 # so `make book` does not rerun these campaigns; this target regenerates them.
+# The model-form study (book: model chapter) is three campaigns, one per rolling reading, whose combined
+# files are copied as they are, plus the preparation checks (rate halving, paper-scale walled samples).
 BEYOND_CAMPAIGNS := size_ci robustness csr
+MODEL_FORM := contact_radius overlap length
 beyond: $(STAMP)
 	for c in $(BEYOND_CAMPAIGNS); do \
 	  $(VENV)/bin/liqdem campaign book/campaigns/$$c.yaml --workers $(WORKERS) $(CAMPAIGN_ARGS); done
+	for a in $(MODEL_FORM); do \
+	  $(VENV)/bin/liqdem campaign book/campaigns/model_form_$$a.yaml --workers $(WORKERS) $(CAMPAIGN_ARGS) && \
+	  cp data/beyond/model_form_$$a/model_form_$$a.nc book/data/beyond/model_form_$$a.nc; done
+	$(PY) -m liqdem.preparation_checks --workers $(WORKERS) --out book/data/beyond/preparation_checks.nc
 	$(MAKE) data SCALE=paper
 	$(PY) -m liqdem.ensemble --campaigns book/campaigns --paper data/paper --out book/data/beyond
 

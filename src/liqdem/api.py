@@ -72,8 +72,10 @@ def default_threads(n_particles: int) -> int:
 
 
 def _sample_key(c: Case) -> str:
+    from .protocols.preparation import PROTOCOL_VERSION
     return json.dumps({"material": c.to_dict()["material"], "integration": c.to_dict()["integration"],
-                       "preparation": c.to_dict()["preparation"], "seed": c.seed}, sort_keys=True)
+                       "preparation": c.to_dict()["preparation"], "seed": c.seed,
+                       "protocol_version": PROTOCOL_VERSION}, sort_keys=True)
 
 
 def sample_path(c: Case, out_dir) -> Path:

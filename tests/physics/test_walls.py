@@ -162,3 +162,26 @@ def test_controls_refuse_the_wrong_boundary(walled_sample):
         CellControl.isotropic_servo(1e5)
     with pytest.raises(ParameterError, match="gain"):
         AxisControl.servo(1e5, gain=1.5)
+
+
+def test_walled_interior_against_a_periodic_sample_of_the_same_preparation():
+    """The same preparation (UC1's μ_prep, cloud 0.45, 1000 particles, one seed) in walls and in a
+    periodic cell: the walled box's global void ratio is raised by the loose wall zone, its interior
+    region is the same material as the periodic sample (equal within 0.03 at this size, where the
+    interior holds a few hundred spheres; the book's model chapter shows the quick-scale seeds) and
+    carries the applied stress."""
+    import numba
+
+    from liqdem import presets
+    from liqdem.protocols.preparation import prepare
+    numba.set_num_threads(1)
+    e = {}
+    for boundary in ("periodic", "walls"):
+        c = presets.case("UC1", "ci", 2, mu_prep_source="paper", initial_solid_fraction=0.45, boundary=boundary)
+        out = prepare(c.preparation, c.material, c.integration, c.seed)
+        assert out.converged
+        e[boundary] = out.sim.measure()
+    w, per = e["walls"], e["periodic"]
+    assert w.void_ratio_interior < w.void_ratio and per.void_ratio < w.void_ratio
+    assert abs(w.void_ratio_interior - per.void_ratio) < 0.03, (w.void_ratio_interior, per.void_ratio)
+    assert w.p_interior == pytest.approx(100e3, rel=0.15)

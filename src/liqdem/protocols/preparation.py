@@ -14,7 +14,8 @@ Stages (each a :class:`~liqdem.protocols.servo.StageResult`):
 5. ``compression_high`` – μ = ``mu_final`` (0.32), isotropic servo to ``p_high`` (100 kPa), same criteria.
 
 With ``boundary="walls"`` the same stages run in a box of six rigid walls (PFC's sample container):
-the cloud is placed inside the box and the compressions use PFC's wall servo.
+the periodic cloud is placed inside a box one largest radius wider on each side (so the interior
+starts at the same solid fraction) and the compressions use PFC's wall servo.
 
 The strain origin is reset at the end, so a test starts from ε = 0.  The same config and
 seed give the same sample bit for bit.
@@ -39,6 +40,11 @@ from .servo import StageResult, isotropic, run_until, stress_converged
 BOUNDARIES = ("periodic", "walls")
 """Boundary kinds of a specimen."""
 
+PROTOCOL_VERSION = 2
+"""Version of the preparation code, part of every sample's key (:func:`liqdem.api.prepare_case`), so a
+sample made by an earlier protocol is never reused: 2 – compressions at a stated inertial number, the
+walled cloud at the interior solid fraction (1 – servo_max_rate, the cloud mapped into the box)."""
+
 
 @dataclass(frozen=True)
 class PreparationConfig(Declared):
@@ -54,7 +60,10 @@ class PreparationConfig(Declared):
     d_min: float = param(TABLE1.d_min, "m", gt=0.0, doc="Smallest diameter.")
     d50: float = param(TABLE1.d50, "m", gt=0.0, doc="Mass-median diameter.")
     d_max: float = param(TABLE1.d_max, "m", gt=0.0, doc="Largest diameter.")
-    initial_solid_fraction: float = param(0.55, "1", gt=0.0, le=0.62, doc="Solid fraction of the cloud at full radii.")
+    initial_solid_fraction: float = param(0.55, "1", gt=0.0, le=0.62,
+                                          doc="Solid fraction of the cloud at full radii (in a wall box: of "
+                                              "its interior, the box being one largest radius wider on "
+                                              "each side).")
     shrink: float = param(0.6, "1", gt=0.0, le=1.0, doc="Radii of the cloud as a fraction of the assigned radii.")
     expansion_stages: int = param(20, "1", ge=1, integer=True, doc="Number of equal radius factors from shrink to 1.")
     expansion_steps: int = param(200, "steps", ge=1, integer=True, doc="Steps run after each radius factor.")
@@ -93,14 +102,20 @@ class PreparedSample:
 
 
 def make_cloud(cfg: PreparationConfig, material: Material, integration: Integration, seed: int) -> Simulation:
-    """Stage 1: the loose random cloud (radii ``shrink``·R, or less in a wall box), particles in spatial order."""
+    """Stage 1: the loose random cloud (radii ``shrink``·R), particles in spatial order."""
     return _cloud(cfg, material, integration, seed)[0]
 
 
 def _cloud(cfg, material, integration, seed):
-    """(Simulation, the cloud's radius factor).  In a wall box the periodic cloud is mapped into
-    [r, L − r] by x' = r + f·x, f = (L − 2r)/L, r the largest cloud radius, and the radii shrink by f as
-    well, so no sphere overlaps another or a wall."""
+    """(Simulation, the cloud's radius factor).
+
+    In a wall box the cloud is the periodic cloud itself, unwrapped and placed in a box wider by the
+    largest full radius R_max on each side (x' = x + R_max, side L + 2R_max): no sphere touches a wall
+    even at full size, and the interior starts at the same solid fraction as the periodic cloud,
+    ``initial_solid_fraction``, so "the same preparation" means the same material away from the walls
+    (the box's global solid fraction is lower, φ·(L/(L + 2R_max))³; the loose layer along the walls is
+    the wall effect being measured).  Mapping the cloud into the box instead would compress it by a
+    size-dependent factor (by 20 % in volume at 1000 particles)."""
     rng = np.random.default_rng(seed)
     radii = 0.5 * gradation_diameters(cfg.n_particles, rng, cfg.d_min, cfg.d50, cfg.d_max)
     pos, cell = random_cloud(radii, cfg.initial_solid_fraction, seed, cfg.shrink)
@@ -110,12 +125,11 @@ def _cloud(cfg, material, integration, seed):
     if cfg.boundary == "periodic":
         return Simulation.from_packing(pos, radii * cfg.shrink, cell, frictionless, integration,
                                        CellControl.fixed()), cfg.shrink
-    box = float(cell[0, 0])
-    r_cloud = float(radii.max()) * cfg.shrink
-    f = (box - 2.0 * r_cloud) / box
-    sim = Simulation.in_box(r_cloud + f * pos, radii * (cfg.shrink * f), [box] * 3, frictionless, integration,
+    gap = float(radii.max())
+    box = float(cell[0, 0]) + 2.0 * gap
+    sim = Simulation.in_box(pos + gap, radii * cfg.shrink, [box] * 3, frictionless, integration,
                             WallControl.fixed(), wall_friction=cfg.wall_friction)
-    return sim, cfg.shrink * f
+    return sim, cfg.shrink
 
 
 def compression_rate(cfg: PreparationConfig, target: float, sim: Simulation) -> float:

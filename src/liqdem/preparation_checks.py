@@ -1,0 +1,167 @@
+"""Checks of the preparation protocol that the book's preparation and model chapters show.
+
+Two sets of preparations (samples only, no shearing), each a list of :class:`Job`:
+
+* **rate** – the same sample prepared at the protocol's inertial number I and at I/2 (the
+  compression rate halved), periodic and walled, at ``quick`` scale: a quasi-static preparation
+  gives the same void ratio at both (the issue's bound: |Δe| < 0.005);
+* **paper_walls** – the walled samples at the paper's size (13 528 particles), where their global
+  void ratio can be set beside the paper's (the wall zone's share of the volume depends on the size).
+
+Every job writes its sample file into ``--work`` (reused when rerun with the same configuration,
+so an interrupted run resumes), and the table of all jobs is written to ``--out`` as a compact
+``ensemble`` file (one row per job, dimension ``run``).  Run::
+
+    python -m liqdem.preparation_checks --out book/data/beyond/preparation_checks.nc --workers 2
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import time
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+RATE_FACTORS = (1.0, 0.5)
+"""Inertial numbers of the rate check, as factors of the protocol's."""
+
+
+@dataclass(frozen=True)
+class Job:
+    """One preparation: which sample, boundary, seed, scale, rolling reading and rate factor."""
+
+    group: str
+    sample: str
+    boundary: str
+    seed: int
+    scale: str
+    lever_arm: str
+    rate_factor: float
+
+    @property
+    def name(self) -> str:
+        return (f"{self.group}-{self.sample}-{self.boundary}-{self.lever_arm}-{self.scale}-s{self.seed}"
+                f"-I{self.rate_factor:g}")
+
+
+def default_jobs(lever_arm: str = "contact_radius", rate_seeds=(1,), paper_seeds=(1, 2, 3),
+                 rate_samples=("UC1", "UC3")) -> list[Job]:
+    """The rate check (``rate_samples`` × periodic/walls × ``rate_seeds`` × :data:`RATE_FACTORS`, quick)
+    and the paper-scale walled samples (UC1–UC3 × ``paper_seeds``)."""
+    jobs = [Job("rate", s, b, seed, "quick", lever_arm, f)
+            for s in rate_samples for b in ("periodic", "walls") for seed in rate_seeds for f in RATE_FACTORS]
+    jobs += [Job("paper_walls", s, "walls", seed, "paper", lever_arm, 1.0)
+             for s in ("UC1", "UC2", "UC3") for seed in paper_seeds]
+    return jobs
+
+
+def case_of(job: Job):
+    """The :class:`~liqdem.presets.Case` of a job: the paper's μ_prep, the study's cloud (0.45)."""
+    from . import presets
+    c = presets.case(job.sample, job.scale, job.seed, mu_prep_source="paper", initial_solid_fraction=0.45,
+                     boundary=job.boundary, lever_arm=job.lever_arm)
+    prep = c.preparation.replace(inertial_number=c.preparation.inertial_number * job.rate_factor)
+    return type(c)(**{**c.__dict__, "preparation": prep})
+
+
+def run_job(job: Job, work: str) -> dict:
+    """Prepare (or reuse) the job's sample; returns its row of the table."""
+    import numba
+
+    from . import api
+    numba.set_num_threads(1)
+    c = case_of(job)
+    t0 = time.perf_counter()
+    sim, attrs = api.prepare_case(c, Path(work) / f"{job.name}.sample.nc")
+    m = sim.measure()
+    stages = json.loads(attrs["preparation_stages"])
+    steps = {s["name"]: s["steps"] for s in stages}
+    return {**asdict(job), "inertial_number": c.preparation.inertial_number, "n_particles": int(sim.radius.size),
+            "void_ratio": float(m.void_ratio),
+            "void_ratio_interior": float(getattr(m, "void_ratio_interior", float("nan"))),
+            "steps_compression_low": steps.get("compression_low", -1),
+            "steps_compression_high": steps.get("compression_high", -1),
+            "converged": int(attrs["preparation_converged"]),
+            "preparation_wall_s": float(attrs["preparation_wall_s"]),
+            "wall_s": time.perf_counter() - t0, "git_commit": str(attrs.get("git_commit", "unknown"))}
+
+
+VARIABLES = {  # name: (units, long_name)
+    "inertial_number": ("1", "inertial number of the compressions at their target stress"),
+    "rate_factor": ("1", "inertial number as a factor of the protocol's"),
+    "seed": ("1", "seed of the random cloud"),
+    "n_particles": ("1", "number of particles"),
+    "void_ratio": ("1", "void ratio at 100 kPa (between the walls, or of the periodic cell)"),
+    "void_ratio_interior": ("1", "void ratio of the interior region at 100 kPa (walls only)"),
+    "steps_compression_low": ("1", "steps of the compression to 20 kPa"),
+    "steps_compression_high": ("1", "steps of the compression to 100 kPa"),
+    "converged": ("1", "1 if every compression stage converged"),
+    "preparation_wall_s": ("s", "wall time of the preparation (one thread)"),
+}
+
+
+def table(rows: list[dict]):
+    """The rows as an ``ensemble`` Dataset on the dimension ``run``."""
+    import numpy as np
+    import xarray as xr
+    rows = sorted(rows, key=lambda r: Job(**{k: r[k] for k in Job.__dataclass_fields__}).name)
+    ds = xr.Dataset()
+    for k in ("group", "sample", "boundary", "scale", "lever_arm"):
+        ds[k] = ("run", np.array([r[k] for r in rows], dtype=object), {"long_name": k.replace("_", " ")})
+    for k, (u, ln) in VARIABLES.items():
+        ds[k] = ("run", np.array([r[k] for r in rows], dtype=float), {"units": u, "long_name": ln})
+    ds.attrs.update({"title": "liqdem preparation checks (rate halving, paper-scale walled samples)",
+                     "Conventions": "CF-1.8", "runs": len(rows),
+                     "source_commits": ", ".join(sorted({r["git_commit"] for r in rows})),
+                     "compute_s": float(sum(r["preparation_wall_s"] for r in rows)),
+                     "note": "compact file for the book, built by liqdem.preparation_checks"})
+    return ds
+
+
+def run(jobs: list[Job], work: Path, out: Path, workers: int = 2, quiet: bool = False) -> Path:
+    """Run ``jobs`` on ``workers`` processes (one numba thread each) and write the table to ``out``."""
+    from .ncio import write_dataset
+    work.mkdir(parents=True, exist_ok=True)
+    rows = []
+    bar = None
+    if not quiet:
+        from tqdm import tqdm
+        bar = tqdm(total=len(jobs), desc="preparation checks", unit="sample", dynamic_ncols=True)
+    with ProcessPoolExecutor(max_workers=workers) as pool:
+        futs = {pool.submit(run_job, j, str(work)): j for j in jobs}
+        for f in as_completed(futs):
+            rows.append(f.result())
+            if bar is not None:
+                bar.update(1)
+    if bar is not None:
+        bar.close()
+    write_dataset(table(rows), out, "ensemble")
+    return out
+
+
+def main(argv=None) -> int:  # pragma: no cover - used by `make beyond`
+    ap = argparse.ArgumentParser(prog="python -m liqdem.preparation_checks", description=__doc__.split("\n\n")[0],
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--out", default="book/data/beyond/preparation_checks.nc",
+                    help="the table (default: book/data/beyond/preparation_checks.nc)")
+    ap.add_argument("--work", default="data/beyond/preparation_checks",
+                    help="folder of the sample files, reused on a rerun (default: data/beyond/preparation_checks)")
+    ap.add_argument("--workers", type=int, default=int(os.environ.get("WORKERS", 2)),
+                    help="processes, one numba thread each (default: $WORKERS or 2)")
+    ap.add_argument("--lever-arm", default="contact_radius", help="rolling reading (default: contact_radius)")
+    ap.add_argument("--rate-seeds", default="1", help="seeds of the rate check, comma separated (default: 1)")
+    ap.add_argument("--paper-seeds", default="1,2,3",
+                    help="seeds of the paper-scale walled samples, comma separated (default: 1,2,3)")
+    ap.add_argument("--quiet", action="store_true", help="no progress bar")
+    a = ap.parse_args(argv)
+    seeds = lambda s: tuple(int(x) for x in s.split(",") if x)  # noqa: E731
+    jobs = default_jobs(a.lever_arm, seeds(a.rate_seeds), seeds(a.paper_seeds))
+    print(run(jobs, Path(a.work), Path(a.out), a.workers, a.quiet))
+    return 0
+
+
+if __name__ == "__main__":  # pragma: no cover
+    raise SystemExit(main())

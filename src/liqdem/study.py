@@ -1,0 +1,141 @@
+"""The model-form study of the book's model chapter: which boundary and rolling reading come closest
+to the paper, from the paper's own preparation (μ_prep 0.12 / 0.18 / 0.20, no tuning).
+
+Inputs (all in ``book/data/beyond/``):
+
+* ``model_form_<lever_arm>.nc`` – the combined files (kind ``campaign``) of the campaigns
+  ``book/campaigns/model_form_<lever_arm>.yaml``: the four tests × seeds × boundary at quick scale;
+* ``preparation_checks.nc`` – the walled samples at the paper's size (:mod:`liqdem.preparation_checks`).
+
+A row of the study is a (boundary, lever arm) pair.  Its observables per seed: the void ratio of
+the three samples, the response type of UC1, UC2, UC3 (:data:`liqdem.campaign.RESPONSES`) and N_L of
+UC1-cyclic.  Its distance to the paper is the mean |e − e_paper| over the three samples, at quick
+scale for a periodic row (a periodic cell has no wall zone, so its e hardly depends on the size) and
+at the paper's size for a walled row (the wall zone's share of the volume shrinks with the size).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from .campaign import RESPONSES
+from .paper import TABLE1
+
+SAMPLES = ("UC1", "UC2", "UC3")
+PAPER_E = {"UC1": TABLE1.void_ratio_uc1, "UC2": TABLE1.void_ratio_uc2, "UC3": TABLE1.void_ratio_uc3}
+PAPER_RESPONSE = {"UC1": "dilates", "UC2": "qss_then_dilation", "UC3": "flows"}
+"""The paper's responses (its Fig. 3): dense dilates, medium passes a quasi-steady state, loose flows."""
+PAPER_NL = 9
+"""The paper's cycle of initial liquefaction of UC1-cyclic; the target band is ±2."""
+LETTER = {"dilates": "D", "qss_then_dilation": "Q", "softens": "S", "flows": "F"}
+LEVER_ARM_ORDER = ("contact_radius", "overlap", "length", "radius")
+
+
+def load(beyond: Path | str):
+    """The model-form campaign files of ``beyond`` joined along ``lever_arm`` (None if there are none)."""
+    import xarray as xr
+    files = sorted(Path(beyond).glob("model_form_*.nc"))
+    if not files:
+        return None
+    parts = [xr.load_dataset(f) for f in files]
+    ds = xr.concat(parts, dim="lever_arm", data_vars="all", coords="minimal", compat="override")
+    order = [a for a in LEVER_ARM_ORDER if a in ds["lever_arm"].values]
+    return ds.sel(lever_arm=order, scale="quick")
+
+
+def paper_scale_walls(checks) -> dict:
+    """{lever_arm: {sample: array of global e over seeds}} of the paper-scale walled samples."""
+    out: dict = {}
+    if checks is None:
+        return out
+    sel = checks["group"].values == "paper_walls"
+    for arm, s, e in zip(checks["lever_arm"].values[sel], checks["sample"].values[sel],
+                         checks["void_ratio"].values[sel]):
+        out.setdefault(str(arm), {}).setdefault(str(s), []).append(float(e))
+    return {a: {s: np.array(v) for s, v in d.items()} for a, d in out.items()}
+
+
+def row_summary(ds, boundary: str, lever_arm: str, paper_walls: dict) -> dict:
+    """Observables of one study row (see the module docstring); NaN / '–' where not run."""
+    r = ds.sel(boundary=boundary, lever_arm=lever_arm)
+    done = r["status"].values == 0                                   # (test, seed)
+    tests = list(r["test"].values)
+    seeds = [int(s) for s in r["seed"].values]
+    out = {"boundary": boundary, "lever_arm": lever_arm, "seeds": seeds}
+    e = {}
+    for s in SAMPLES:
+        i = tests.index(s)
+        e[s] = np.where(done[i], r["void_ratio_before_shear"].values[i], np.nan)
+        out[f"e_{s}"] = e[s]
+        if "void_ratio_interior_before_shear" in r:
+            out[f"e_interior_{s}"] = np.where(done[i], r["void_ratio_interior_before_shear"].values[i], np.nan)
+        codes = np.where(done[i], r["response"].values[i], -1) if "response" in r else np.full(len(seeds), -1)
+        out[f"response_{s}"] = [RESPONSES[c] if c >= 0 else None for c in codes]
+    i = tests.index("UC1-cyclic")
+    out["n_l"] = np.where(done[i], r["initial_liquefaction_cycle"].values[i], np.nan)
+    out["ordered"] = [bool(e["UC1"][k] < e["UC2"][k] < e["UC3"][k]) if not np.isnan([e[s][k] for s in SAMPLES]).any()
+                      else None for k in range(len(seeds))]
+    if boundary == "walls":
+        pw = paper_walls.get(lever_arm, {})
+        means = {s: float(np.mean(pw[s])) if s in pw and len(pw[s]) else np.nan for s in SAMPLES}
+        out["distance_scale"] = "paper"
+        out["paper_scale_seeds"] = min((len(pw.get(s, ())) for s in SAMPLES), default=0)
+    else:
+        means = {s: float(np.nanmean(e[s])) if np.isfinite(e[s]).any() else np.nan for s in SAMPLES}
+        out["distance_scale"] = "quick"
+    out["e_mean_for_distance"] = means
+    out["distance"] = float(np.mean([abs(means[s] - PAPER_E[s]) for s in SAMPLES]))
+    matches = [out[f"response_{s}"][k] == PAPER_RESPONSE[s] for s in SAMPLES for k in range(len(seeds))
+               if out[f"response_{s}"][k] is not None]
+    out["response_matches"] = (int(sum(matches)), len(matches))
+    nl = out["n_l"][np.isfinite(out["n_l"])]
+    out["n_l_within"] = (int(np.sum(np.abs(nl - PAPER_NL) <= 2)), int(nl.size))
+    return out
+
+
+def rows(ds, checks=None) -> list[dict]:
+    """Every (boundary, lever arm) row of the study, run or not."""
+    pw = paper_scale_walls(checks)
+    return [row_summary(ds, b, a, pw) for a in ds["lever_arm"].values for b in ds["boundary"].values]
+
+
+def closest(study_rows: list[dict]) -> dict | None:
+    """The row with the smallest distance to the paper's void ratios among the rows whose three samples
+    ran for at least three seeds (and, for walls, at the paper's size); None if no row qualifies."""
+    ok = [r for r in study_rows if np.isfinite(r["distance"])
+          and min(int(np.isfinite(r[f"e_{s}"]).sum()) for s in SAMPLES) >= 3
+          and (r["distance_scale"] == "quick" or r.get("paper_scale_seeds", 0) >= 3)]
+    return min(ok, key=lambda r: r["distance"]) if ok else None
+
+
+def _fmt_e(v) -> str:
+    v = np.asarray(v, float)
+    v = v[np.isfinite(v)]
+    if v.size == 0:
+        return "–"
+    return f"{v.mean():.3f} [{v.min():.3f}–{v.max():.3f}]" if v.size > 1 else f"{v[0]:.3f}"
+
+
+def table_rows(study_rows: list[dict]) -> list[list[str]]:
+    """Rows of the book's table: one line per study row."""
+    out = []
+    for r in study_rows:
+        resp = " ".join("".join(LETTER.get(x, "·") if x else "–" for x in r[f"response_{s}"]) for s in SAMPLES)
+        nl = " ".join(str(int(x)) if np.isfinite(x) and x > 0 else ("–" if not np.isfinite(x) else "none")
+                      for x in r["n_l"])
+        interior = (" / ".join(_fmt_e(r[f"e_interior_{s}"]).split(" ")[0] for s in SAMPLES)
+                    if r["boundary"] == "walls" and f"e_interior_UC1" in r else "")
+        m = r["response_matches"]
+        out.append([r["boundary"], r["lever_arm"]] + [_fmt_e(r[f"e_{s}"]) for s in SAMPLES]
+                   + [interior, resp, nl,
+                      "–" if not np.isfinite(r["distance"]) else f"{r['distance']:.3f} ({r['distance_scale']})",
+                      f"{m[0]}/{m[1]}" if m[1] else "–",
+                      " ".join("✔" if o else ("✘" if o is False else "–") for o in r["ordered"])])
+    return out
+
+
+TABLE_HEADER = ["boundary", "lever arm", "e UC1", "e UC2", "e UC3", "interior e (mean, UC1/UC2/UC3)",
+                "responses per seed (UC1 UC2 UC3)", "N_L per seed", "distance to the paper's e",
+                "responses as the paper's", "UC1 < UC2 < UC3 per seed"]

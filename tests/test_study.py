@@ -1,0 +1,55 @@
+"""liqdem.study: the model-form study's rows, distances and choice, on hand-made campaign files."""
+
+import numpy as np
+import xarray as xr
+
+from liqdem import study
+from liqdem.campaign import RESPONSES
+
+
+def _campaign(arm, e_by_boundary, responses, nl):
+    tests, seeds, bounds = ["UC1", "UC2", "UC3", "UC1-cyclic"], [1, 2, 3], ["periodic", "walls"]
+    shape = (4, 3, 1, 2, 1)
+    e = np.full(shape, np.nan)
+    resp = np.full(shape, -1, np.int8)
+    n_l = np.full(shape, -1.0)
+    for b, eb in enumerate(bounds):
+        for t in range(3):
+            e[t, :, 0, b, 0] = e_by_boundary[eb][t]
+            resp[t, :, 0, b, 0] = RESPONSES.index(responses[t])
+        e[3, :, 0, b, 0] = e_by_boundary[eb][0]
+        n_l[3, :, 0, b, 0] = nl
+    dims = ("test", "seed", "scale", "boundary", "lever_arm")
+    return xr.Dataset({"void_ratio_before_shear": (dims, e), "response": (dims, resp),
+                       "void_ratio_interior_before_shear": (dims, e - 0.05),
+                       "initial_liquefaction_cycle": (dims, n_l), "status": (dims, np.zeros(shape, np.int8))},
+                      coords={"test": tests, "seed": seeds, "scale": ["quick"], "boundary": bounds, "lever_arm": [arm]})
+
+
+def test_rows_distances_and_the_closest_row(tmp_path):
+    near = {"periodic": [0.746, 0.782, 0.793], "walls": [0.80, 0.85, 0.86]}
+    far = {"periodic": [0.70, 0.72, 0.73], "walls": [0.80, 0.85, 0.86]}
+    _campaign("contact_radius", far, ["dilates", "flows", "flows"], [5, 6, 7]).to_netcdf(
+        tmp_path / "model_form_contact_radius.nc")
+    _campaign("overlap", near, ["dilates", "qss_then_dilation", "flows"], [9, 10, -1]).to_netcdf(
+        tmp_path / "model_form_overlap.nc")
+    ds = study.load(tmp_path)
+    assert list(ds["lever_arm"].values) == ["contact_radius", "overlap"]
+    checks = xr.Dataset({"group": ("run", np.array(["paper_walls"] * 9, object)),
+                         "lever_arm": ("run", np.array(["overlap"] * 9, object)),
+                         "sample": ("run", np.array(["UC1", "UC2", "UC3"] * 3, object)),
+                         "void_ratio": ("run", np.array([0.75, 0.79, 0.80] * 3))})
+    rows = study.rows(ds, checks)
+    by = {(r["boundary"], r["lever_arm"]): r for r in rows}
+    assert len(rows) == 4
+    ov = by[("periodic", "overlap")]
+    assert np.isclose(ov["distance"], np.mean([0.001, 0.001, 0.001]))
+    assert ov["response_matches"] == (9, 9) and ov["n_l_within"] == (2, 3) and all(ov["ordered"])
+    assert by[("periodic", "contact_radius")]["response_matches"] == (6, 9)
+    w = by[("walls", "overlap")]                       # walls: distance at the paper's size
+    assert w["distance_scale"] == "paper" and np.isclose(w["distance"], np.mean([0.005, 0.007, 0.008]))
+    assert not np.isfinite(by[("walls", "contact_radius")]["distance"])   # no paper-scale samples
+    assert study.closest(rows) is ov
+    table = study.table_rows(rows)
+    assert len(table) == 4 and all(len(t) == len(study.TABLE_HEADER) for t in table)
+    assert "DDD QQQ FFF" in [t[6] for t in table]
