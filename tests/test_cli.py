@@ -14,7 +14,8 @@ def test_help_explains_every_option(capsys):
     assert e.value.code == 0
     out = capsys.readouterr().out
     for opt in ("--scale", "--seed", "--out", "--p0", "--q-amp", "--max-cycles", "--axial-strain-max",
-                "--mu-prep", "--resume", "--quiet", "--lever-arm", "--threads"):
+                "--mu-prep", "--resume", "--quiet", "--lever-arm", "--threads", "--boundary", "--wall-friction",
+                "--mu-prep-source", "--initial-solid-fraction"):
         assert opt in out
 
 
@@ -87,3 +88,20 @@ def test_truncated_and_text_files_give_one_line(capsys, tmp_path):
     assert len(err) == 1 and "notes.nc" in err[0]
     assert main(["validate", str(tmp_path / "missing.nc")]) == 1
     assert "missing.nc" in capsys.readouterr().err
+
+
+def test_a_study_row_can_be_run_from_the_command_line(capsys, tmp_path):
+    """--boundary, --lever-arm, --mu-prep-source and --initial-solid-fraction reach the case; a solid
+    fraction outside its range is refused with one line naming the field, before any work."""
+    import argparse
+
+    from liqdem import cli
+    ns = argparse.Namespace(mu_prep=None, p0=None, lever_arm="overlap", boundary="walls", wall_friction=None,
+                            mu_prep_source="paper", initial_solid_fraction=0.45, scale="ci", seed=2)
+    c = cli._case(ns, "UC2")
+    assert (c.preparation.boundary, c.preparation.mu_prep, c.preparation.initial_solid_fraction) == ("walls", 0.18, 0.45)
+    assert c.material.rolling.lever_arm == "overlap"
+    assert main(["run", "UC1", "--scale", "ci", "--initial-solid-fraction", "0.9", "--out", str(tmp_path)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "initial_solid_fraction" in err[0] and "(0.0, 0.62]" in err[0]
+    assert not any(tmp_path.iterdir())

@@ -83,10 +83,10 @@ def _common(p):
                         + "; the paper's are " + ", ".join(f"{k} {v:g}" for k, v in MU_PREP.items()) + ")")
     p.add_argument("--p0", type=float, default=None, metavar="KPA",
                    help=f"{_doc(Table1, 'p0')} in kPa (default: {TABLE1.p0 / 1e3:g})")
-    readings = "; ".join(f"{k}: {v}" for k, v in LEVER_ARM_READINGS.items())
+    readings = "; ".join(f"{k}: {v}" + (f", here {ROLLING_LENGTH * 1e6:g} µm" if k == "length" else "")
+                         for k, v in LEVER_ARM_READINGS.items())
     p.add_argument("--lever-arm", default=ROLLING_LEVER_ARM, choices=LEVER_ARMS,
-                   help=f"reading of the rolling limit M_max = L_r F_n: {readings}, here "
-                        f"{ROLLING_LENGTH * 1e6:g} µm (default: %(default)s)")
+                   help=f"reading of the rolling limit M_max = L_r F_n: {readings} (default: %(default)s)")
     from .paramspec import default
     from .protocols.preparation import BOUNDARIES
     p.add_argument("--boundary", default=default(PreparationConfig, "boundary"), choices=BOUNDARIES,
@@ -94,6 +94,15 @@ def _common(p):
     p.add_argument("--wall-friction", type=float, default=None, metavar="MU",
                    help=f"{_doc(PreparationConfig, 'wall_friction')} (default: "
                         f"{default(PreparationConfig, 'wall_friction'):g})")
+    from .presets import DEFAULT_MU_PREP_SOURCE, MU_PREP_SOURCES
+    p.add_argument("--mu-prep-source", default=DEFAULT_MU_PREP_SOURCE, choices=MU_PREP_SOURCES,
+                   help="where mu_prep comes from: calibrated (liqdem.presets.MU_PREP_CALIBRATED, with the "
+                        "cloud at the calibration's solid fraction) or paper (the paper's 0.12 / 0.18 / 0.20 "
+                        "with the default cloud) (default: %(default)s)")
+    p.add_argument("--initial-solid-fraction", type=float, default=None, metavar="PHI",
+                   help=f"{_doc(PreparationConfig, 'initial_solid_fraction')} in "
+                        f"{_allowed(PreparationConfig, 'initial_solid_fraction')} (default: that of the "
+                        "mu_prep source)")
     p.add_argument("--threads", type=int, default=None,
                    help="numba threads (default: NUMBA_NUM_THREADS, but 1 below 3000 particles)")
     p.add_argument("--quiet", action="store_true", help="no progress bars")
@@ -192,6 +201,9 @@ def _case(args, test):
     if args.lever_arm:
         kw["lever_arm"] = args.lever_arm
     kw["boundary"] = args.boundary
+    kw["mu_prep_source"] = args.mu_prep_source
+    if args.initial_solid_fraction is not None:
+        kw["initial_solid_fraction"] = args.initial_solid_fraction
     if args.wall_friction is not None:
         kw["wall_friction"] = args.wall_friction
     if getattr(args, "q_amp", None) is not None:

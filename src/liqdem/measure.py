@@ -108,11 +108,17 @@ def limit_status(sim, c) -> np.ndarray:
     cp = sim.contact_params
     if cp.jn > 0.0:
         ri, rj = sim.radius[c["i"]], sim.radius[c["j"]]
-        rstar = ri * rj / (ri + rj)
-        delta = ri + rj - np.linalg.norm(c["branch"], axis=1)
-        lever = {LEVER_CONTACT_RADIUS: cp.mu_r * np.sqrt(rstar * np.clip(delta, 0.0, None)),
-                 LEVER_RADIUS: cp.mu_r * rstar, LEVER_LENGTH: np.full(fn.shape, cp.lever_len),
-                 LEVER_OVERLAP: cp.mu_r * np.clip(delta, 0.0, None)}[cp.lever_mode]
+        mode = cp.lever_mode
+        if mode == LEVER_LENGTH:
+            lever = cp.lever_len
+        else:
+            rstar = ri * rj / (ri + rj)
+            if mode == LEVER_RADIUS:
+                lever = cp.mu_r * rstar
+            else:
+                delta = np.clip(ri + rj - np.linalg.norm(c["branch"], axis=1), 0.0, None)
+                lever = cp.mu_r * (np.sqrt(rstar * delta) if mode == LEVER_CONTACT_RADIUS else delta)
+                assert mode in (LEVER_CONTACT_RADIUS, LEVER_OVERLAP), mode
         roll = np.linalg.norm(c["mr"], axis=1) >= k * lever * fn
         status |= (roll.astype(np.int8) << 1)
     return status

@@ -31,6 +31,8 @@ MU_PREP = {"UC1": TABLE1.mu_prep_uc1, "UC2": TABLE1.mu_prep_uc2, "UC3": TABLE1.m
 """The paper's μ_prep (§2); ``case(..., mu_prep_source="paper")`` uses them with the default cloud."""
 
 MU_PREP_SOURCES = ("calibrated", "paper")
+DEFAULT_MU_PREP_SOURCE = "calibrated"
+"""The μ_prep source of :func:`case` (and of the CLI) when none is given."""
 
 DATA_DIR = Path(__file__).resolve().parent / "data"
 """Package data: the calibration records (``calibration_<scale>.json``)."""
@@ -112,7 +114,7 @@ class Case:
 def case(test_id: str, scale: str = "quick", seed: int = 1, *, p0: float | None = None,
          q_amp: float | None = None, max_cycles: int | None = None, axial_strain_max: float | None = None,
          mu_prep: float | None = None, lever_arm: str = ROLLING_LEVER_ARM,
-         n_particles: int | None = None, mu_prep_source: str = "calibrated",
+         n_particles: int | None = None, mu_prep_source: str = DEFAULT_MU_PREP_SOURCE,
          initial_solid_fraction: float | None = None, boundary: str = "periodic",
          wall_friction: float | None = None) -> Case:
     """The configuration of one test with the user's overrides (SI units: p0 and q_amp in Pa).

@@ -81,7 +81,15 @@ def state_after_steps(sim, steps=REFERENCE_STEPS) -> xr.Dataset:
         "velocity": (("particle", "xyz"), sim.v.copy()),
         "angular_velocity": (("particle", "xyz"), sim.w.copy()),
         "cell": (("xyz", "xyz_col"), sim.h.copy()),
-    }, attrs={"steps": int(steps), "dt": sim.dt})
+    }, attrs={"steps": int(steps), "dt": sim.dt, "cpu": host_cpu()})
+
+
+def host_cpu() -> str:
+    """The CPU the compiled kernels target (LLVM's name and feature string): runs on the same CPU and
+    compiler are bit-identical, so the test compares exactly there."""
+    from numba.core.codegen import CPUCodegen  # noqa: F401 (initialises LLVM's native target)
+    import llvmlite.binding as ll
+    return f"{ll.get_host_cpu_name()} {ll.get_host_cpu_features().flatten()}"
 
 
 if __name__ == "__main__":

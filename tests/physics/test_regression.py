@@ -4,14 +4,17 @@ The reference (``tests/data/regression_reference.nc``, made by
 ``tests/data/make_regression_reference.py``) holds the contact forces, contact history, stress and
 particle state of a 300-particle packing after 400 steps of mixed control (x stress servo,
 y isochoric, z strain rate) with friction and rolling resistance at a fixed time step.  On the
-machine that made it the run is bit-identical; the tolerances below allow for a different compiler
-or CPU (fused multiply–add contraction, vector width), which moves results at round-off level only:
+machine that made it the run is bit-identical, and the test compares exactly on a CPU of the same
+kind (the reference records LLVM's host CPU name and features).  Elsewhere a different vector width
+or fused multiply–add contraction moves the last bits, and 400 steps amplify them (measured between
+an AVX-512 and an AVX2 machine: 2e-10 of the largest normal force, 5e-8 of the largest rolling
+moment, 1.4e-6 of the largest spin), so there:
 
 * contact set, and the sliding / rolling-at-limit flags: exact;
-* forces, moments and stress: within 1e-9 of the largest value of the variable;
-* positions within 1e-12 of the mean radius, velocities within 1e-9 of the largest speed.
+* forces, moments and stress: within 1e-6 of the largest value of the variable;
+* positions within 1e-10 of the mean radius, velocities and spins within 1e-5 of the largest one.
 
-Regenerate the reference only when a change of results is intended, and say so in the commit.
+A change of the physics moves these by 1e-3 or more.  Regenerate the reference only when a change of results is intended, and say so in the commit.
 """
 
 import sys
@@ -35,6 +38,16 @@ def reference():
 
 
 @pytest.fixture(scope="module")
+def same_cpu(reference):
+    """True where the reference was made on a CPU of this kind (then everything must match exactly)."""
+    return reference.attrs.get("cpu") == ref.host_cpu()
+
+
+def _tol(same_cpu, cross):
+    return 0.0 if same_cpu else cross
+
+
+@pytest.fixture(scope="module")
 def now(reference):
     return ref.state_after_steps(ref.start_simulation(), int(reference.attrs["steps"]))
 
@@ -53,16 +66,16 @@ def test_same_contacts_and_flags(reference, now):
 
 
 @pytest.mark.parametrize("name", FORCE_VARIABLES)
-def test_forces_match_reference(reference, now, name):
+def test_forces_match_reference(reference, now, name, same_cpu):
     want = reference[name].values
-    np.testing.assert_allclose(now[name].values, want, rtol=0.0, atol=1e-9 * np.abs(want).max())
+    np.testing.assert_allclose(now[name].values, want, rtol=0.0, atol=_tol(same_cpu, 1e-6) * np.abs(want).max())
 
 
-def test_particle_state_matches_reference(reference, now):
+def test_particle_state_matches_reference(reference, now, same_cpu):
     r_mean = float(np.mean(xr.open_dataset(ref.START)["radius"].values))
     np.testing.assert_allclose(now["position"].values, reference["position"].values, rtol=0.0,
-                               atol=1e-12 * r_mean)
-    np.testing.assert_allclose(now["cell"].values, reference["cell"].values, rtol=1e-13, atol=0.0)
+                               atol=_tol(same_cpu, 1e-10) * r_mean)
+    np.testing.assert_allclose(now["cell"].values, reference["cell"].values, rtol=_tol(same_cpu, 1e-13), atol=0.0)
     for name in ("velocity", "angular_velocity"):
         want = reference[name].values
-        np.testing.assert_allclose(now[name].values, want, rtol=0.0, atol=1e-9 * np.abs(want).max())
+        np.testing.assert_allclose(now[name].values, want, rtol=0.0, atol=_tol(same_cpu, 1e-5) * np.abs(want).max())
