@@ -35,7 +35,8 @@ ROOT = os.path.dirname(HERE)
 sys.path.insert(0, HERE)
 import peers  # noqa: E402
 
-CODES = ('liqdem', 'yade', 'liggghts')
+CODES = ('liqdem', 'liqdem-walls', 'yade', 'liggghts')
+OURS = ('liqdem', 'liqdem-walls')
 APT_PACKAGES = ('yade', 'liggghts', 'openmpi-bin', 'time')
 HZ = os.sysconf('SC_CLK_TCK')
 
@@ -260,9 +261,10 @@ def command_for(code, n, t, inp, a, python):
         if t > (os.cpu_count() or 1):
             mpi.append('--oversubscribe')
         return mpi + lmp, {}, peers.parse_liggghts_output
-    if code == 'liqdem':
-        cmd = [python, os.path.join(HERE, 'run_liqdem.py'), inp['pack'], str(a.steps), str(a.warmup),
-               '--dt', '%.17g' % inp['dt']]
+    if code in OURS:
+        walls = code == 'liqdem-walls'
+        cmd = [python, os.path.join(HERE, 'run_liqdem.py'), inp['walls_pack'] if walls else inp['pack'],
+               str(a.steps), str(a.warmup), '--dt', '%.17g' % inp['dt']] + (['--walls'] if walls else [])
         return cmd, {'NUMBA_NUM_THREADS': str(t)}, peers.parse_json_line
     raise ValueError(code)
 
@@ -273,7 +275,7 @@ def one_run(code, n, t, rep, inp, a, python, dirs, log):
     cmd, extra, parser = command_for(code, n, t, inp, a, python)
     cmd = [c.replace('LOGFILE', os.path.join(dirs['logs'], tag + '.lammps')) for c in cmd]
     env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT='1', OMPI_ALLOW_RUN_AS_ROOT_CONFIRM='1', **extra)
-    if code != 'liqdem':
+    if code not in OURS:
         env.pop('NUMBA_NUM_THREADS', None)
     load_before, waited = wait_for_quiet(a.quiet_wait, a.quiet_threshold)
     with open(logfile + '.cmd', 'w') as f:
@@ -351,6 +353,9 @@ def summarise(runs, confs, steps):
                 # same dt by construction; kept explicit for time-to-solution comparisons
                 row['liqdem_over_%s_time_to_solution' % peer] = (r['particle_steps_per_s'] * r['dt']) / (
                     p['particle_steps_per_s'] * p['dt'])
+        w = by.get(('liqdem-walls', n, t))
+        if w and w.get('particle_steps_per_s'):
+            row['walls_cost'] = r['particle_steps_per_s'] / w['particle_steps_per_s'] - 1.0
         if len(row) > 2:
             ratios.append(row)
     return records, ratios
@@ -384,10 +389,15 @@ def markdown(records, ratios, machine, settings, notes):
             r['clean_runs'], r['all_runs'], mark))
     if ratios:
         L += ['', 'Ratios of particle-steps/s, ours / peer (> 1: ours faster; same dt, so also time to solution):', '',
-              '| N | threads | liqdem / LIGGGHTS | liqdem / YADE |', '|---|---|---|---|']
+              '| N | threads | liqdem / LIGGGHTS | liqdem / YADE | walls cost (ours) |', '|---|---|---|---|---|']
         for q in ratios:
-            L.append('| %d | %d | %s | %s |' % (q['n_particles'], q['threads'], fmt(q.get('liqdem_over_liggghts'), '%.2f'),
-                                               fmt(q.get('liqdem_over_yade'), '%.2f')))
+            L.append('| %d | %d | %s | %s | %s |' % (
+                q['n_particles'], q['threads'], fmt(q.get('liqdem_over_liggghts'), '%.2f'),
+                fmt(q.get('liqdem_over_yade'), '%.2f'),
+                fmt(100 * q['walls_cost'] if q.get('walls_cost') is not None else None, '%+.0f %%')))
+        L += ['', 'walls cost = time per particle-step of the walled workload (liqdem-walls: the same spheres '
+              'between six rigid walls, the box one largest radius wider on each side) over the periodic one, '
+              'minus 1.']
     L += ['', 'clean = other processes used < %.2f cores on average during the run (from /proc/stat minus the run\'s '
           'own CPU time); statistics over clean runs, "*" = none clean, statistics over all runs. Z = contacts per '
           'particle 2Nc/N (rattlers included) at the end; rebuilds = neighbour-list rebuilds (YADE: collider runs) '
@@ -400,8 +410,8 @@ def markdown(records, ratios, machine, settings, notes):
 # ---------------------------------------------------------------------------
 def build_parser():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument('--codes', default='liqdem,yade,liggghts',
-                    help='comma-separated codes to run, from liqdem, yade, liggghts (default: %(default)s)')
+    ap.add_argument('--codes', default='liqdem,liqdem-walls,yade,liggghts',
+                    help='comma-separated codes to run, from liqdem, liqdem-walls (ours, walled workload), yade, liggghts (default: %(default)s)')
     ap.add_argument('--sizes', default=None,
                     help='comma-separated particle numbers: 2000, 13528 (shipped packings) and 54112 (the 13528 '
                          'cell tiled 2x2x1, exact for a periodic packing; 50000 is accepted as an alias; ours only '
@@ -483,10 +493,11 @@ def main(argv=None):
     notes = []
 
     unusable = ensure_peers(codes, threads, a.no_install, log)
-    if 'liqdem' in codes:
+    if any(c in OURS for c in codes):
         why = check_ours(a.python, log)
         if why:
-            unusable['liqdem'] = 'engine not importable: ' + why
+            for c in OURS:
+                unusable[c] = 'engine not importable: ' + why
     machine['packages'] = {p: dpkg_version(p) for p in ('yade', 'liggghts', 'openmpi-bin')}
     for code, why in unusable.items():
         log('# %s skipped: %s' % (code, why))
@@ -509,6 +520,9 @@ def main(argv=None):
         inp = dict(dt=dt, r_min=pk.r_min, porosity=pk.porosity, cell=pk.cell)
         inp['pack'] = os.path.join(dirs['inputs'], 'pack_%d.txt' % n)
         peers.write_packing(pk, inp['pack'])
+        walled = os.path.join(a.packings, 'walls_%d.txt.gz' % n)
+        if os.path.exists(walled):
+            inp['walls_pack'] = walled
         if 'yade' in live:
             inp['yade'] = os.path.join(dirs['inputs'], 'yade_%d.txt' % n)
             peers.write_yade_input(pk, inp['yade'], dt, a.steps, a.warmup)
@@ -529,7 +543,10 @@ def main(argv=None):
         for n in sizes:
             if n not in inputs:
                 continue
-            if code != 'liqdem' and n in peers.TILED and not a.peers_large:
+            if code == 'liqdem-walls' and 'walls_pack' not in inputs[n]:
+                log('# liqdem-walls N=%d skipped: no walled packing walls_%d.txt.gz in %s' % (n, n, a.packings))
+                continue
+            if code not in OURS and n in peers.TILED and not a.peers_large:
                 log('# %s N=%d skipped (tiled size: ours only unless --peers-large)' % (code, n))
                 continue
             for t in threads:
@@ -561,7 +578,7 @@ def main(argv=None):
                     local_damping=peers.LOCAL_DAMPING, liggghts_restitution=peers.RESTITUTION,
                     ours_rolling=dict(stiffness_coefficient=2.0, coefficient=12.0, lever_arm='contact_radius'))
     for r in runs:
-        if r['code'] == 'liqdem' and r.get('ok'):
+        if r['code'] in OURS and r.get('ok'):
             machine.setdefault('numba', r.get('numba'))
             machine.setdefault('numba_threading_layer', r.get('threading_layer'))
     for rec in records:

@@ -40,6 +40,14 @@ def test_campaign_runs_fails_one_resumes_and_combines(tmp_path):
     assert dict(ds.sizes) == {"test": 1, "seed": 2, "scale": 1, "mu_prep": 2}
     ok = ds.sel(test="UC1", scale="ci", mu_prep=0.143)
     assert np.all(ok["status"].values == 0) and np.all(ok["q_peak"].values > 0)
+    from liqdem.calibration import classify
+    from liqdem.campaign import RESPONSES
+    for s in (1, 2):     # the response type is the classifier's on the case's own history
+        h = xr.load_dataset(tmp_path / "out" / "cases" / f"test=UC1__seed={s}__scale=ci__mu_prep=0.143" / "UC1.nc")
+        want = classify(h["q"].values, h["p"].values, h["axial_strain"].values)["classification"]
+        assert RESPONSES[int(ok["response"].sel(seed=s))] == want
+    assert np.all(ds.sel(mu_prep=-1.0)["response"].values == -1)
+    assert np.all(np.isnan(ok["void_ratio_interior_before_shear"].values))   # periodic: no interior
     assert np.all(ok["n_particles"].values == 200)
     bad = ds.sel(mu_prep=-1.0)
     assert np.all(bad["status"].values == 1) and np.all(np.isnan(bad["q_peak"].values))
@@ -164,3 +172,17 @@ def test_a_spec_can_grid_the_boundary_and_the_rolling_reading():
                 {"grid": {"boundary": ["walls"]}, "overrides": {"boundary": "walls"}}):
         with pytest.raises(ParameterError):
             parse_spec({"name": "x", "out": "o", **bad})
+
+
+def test_the_cyclic_cap_can_be_overridden_for_the_rate_check():
+    from liqdem import presets
+    from liqdem.campaign import case_kwargs
+    from pathlib import Path
+    spec = load_spec(Path(__file__).resolve().parents[1] / "book" / "campaigns" / "cyclic_rate.yaml")
+    for pt in spec.cases():
+        c = presets.case(**case_kwargs(pt, spec.overrides))
+        assert c.cyclic.inertial_number == 5e-4 and c.preparation.mu_prep == presets.MU_PREP["UC1"]
+    mono = case_kwargs({**spec.cases()[0], "test": "UC1"}, spec.overrides)
+    assert "cyclic_inertial_number" not in mono                     # monotonic cases ignore it
+    with pytest.raises(ParameterError, match="cyclic_inertial_number"):
+        parse_spec({"name": "x", "out": "o", "grid": {"seed": [1]}, "overrides": {"cyclic_inertial_number": 2}})

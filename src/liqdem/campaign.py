@@ -11,7 +11,8 @@ A SPEC file (YAML or TOML) names the grid::
       mu_prep: [0.12, 0.14]
     overrides:                 # optional, fixed for every case:
       axial_strain_max: 0.05   # max_cycles, axial_strain_max, n_particles, p0_kpa, lever_arm, boundary,
-                               # mu_prep_source, initial_solid_fraction, wall_friction
+                               # mu_prep_source, initial_solid_fraction, wall_friction,
+                               # cyclic_inertial_number (UC1-cyclic only: its cap on I)
 
 Unlisted grid names take one value: test UC1, seed 1, scale quick, and the preset's q amplitude
 and mu_prep (those two are then not dimensions).  ``max_cycles`` applies to UC1-cyclic only and
@@ -55,7 +56,7 @@ GRID_NAMES = ("test", "seed", "scale", "q_amp_kpa", "mu_prep", "boundary", "leve
 GRID_DEFAULTS = {"test": "UC1", "seed": 1, "scale": "quick", "q_amp_kpa": None, "mu_prep": None,
                  "boundary": None, "lever_arm": None}
 OVERRIDES = ("max_cycles", "axial_strain_max", "n_particles", "p0_kpa", "lever_arm", "boundary",
-             "mu_prep_source", "initial_solid_fraction", "wall_friction")
+             "mu_prep_source", "initial_solid_fraction", "wall_friction", "cyclic_inertial_number")
 SUMMARY_VARS = {  # name: (units, long_name)
     "void_ratio_before_shear": ("1", "void ratio before shear (e0)"),
     "void_ratio_interior_before_shear": ("1", "void ratio of the interior region before shear (walls only)"),
@@ -189,6 +190,9 @@ def parse_spec(d: dict, base: Path | str = ".") -> Spec:
         elif k == "initial_solid_fraction":
             if isinstance(v, bool) or not isinstance(v, (int, float)) or not 0 < v <= 0.62:
                 _err("overrides.initial_solid_fraction", f"{v!r} must be in (0, 0.62]")
+        elif k == "cyclic_inertial_number":
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not 0 < v <= 0.1:
+                _err("overrides.cyclic_inertial_number", f"{v!r} must be in (0, 0.1]")
         elif k in ("max_cycles", "n_particles"):
             if isinstance(v, bool) or not isinstance(v, int) or v < 1:
                 _err(f"overrides.{k}", f"{v!r} must be an integer >= 1")
@@ -227,7 +231,7 @@ def case_kwargs(pt: dict, overrides: dict) -> dict:
     for k, v in overrides.items():
         if k == "p0_kpa":
             kw["p0"] = v * 1e3
-        elif (k == "max_cycles" and not cyclic) or (k == "axial_strain_max" and cyclic):
+        elif (k in ("max_cycles", "cyclic_inertial_number") and not cyclic) or (k == "axial_strain_max" and cyclic):
             continue
         else:
             kw[k] = v

@@ -35,7 +35,8 @@ CAMPAIGN_EPILOG = """example SPEC (campaign.yaml):
     scale: [ci]
     q_amp_kpa: [40, 50, 60]       # CSR = q_amp / (2 p0)
   overrides:                      # optional: max_cycles, axial_strain_max, n_particles, p0_kpa, lever_arm,
-                                  # boundary, mu_prep_source, initial_solid_fraction, wall_friction
+                                  # boundary, mu_prep_source, initial_solid_fraction, wall_friction,
+                                  # cyclic_inertial_number
     max_cycles: 20
 
 the same in TOML (campaign.toml):

@@ -116,14 +116,15 @@ def case(test_id: str, scale: str = "quick", seed: int = 1, *, p0: float | None 
          mu_prep: float | None = None, lever_arm: str = ROLLING_LEVER_ARM,
          n_particles: int | None = None, mu_prep_source: str = DEFAULT_MU_PREP_SOURCE,
          initial_solid_fraction: float | None = None, boundary: str = "periodic",
-         wall_friction: float | None = None) -> Case:
+         wall_friction: float | None = None, cyclic_inertial_number: float | None = None) -> Case:
     """The configuration of one test with the user's overrides (SI units: p0 and q_amp in Pa).
 
     ``mu_prep_source`` picks the preparation: ``"calibrated"`` – :data:`MU_PREP_CALIBRATED` for the
     lever arm with the cloud at :data:`CLOUD_SOLID_FRACTION_CALIBRATED`; ``"paper"`` – the paper's
     :data:`MU_PREP` with the default cloud (``PreparationConfig.initial_solid_fraction``).  An explicit
     ``mu_prep`` or ``initial_solid_fraction`` overrides either.  ``boundary`` ("periodic" or "walls")
-    and ``wall_friction`` are those of :class:`~liqdem.protocols.preparation.PreparationConfig`.
+    and ``wall_friction`` are those of :class:`~liqdem.protocols.preparation.PreparationConfig`;
+    ``cyclic_inertial_number`` replaces UC1-cyclic's cap on the inertial number (for the rate check).
     """
     if test_id not in TESTS:
         raise ParameterError(f"test {test_id!r} is not one of {', '.join(TESTS)}")
@@ -162,9 +163,11 @@ def case(test_id: str, scale: str = "quick", seed: int = 1, *, p0: float | None 
         cyc = CyclicConfig() if q_amp is None else CyclicConfig(q_amplitude=q_amp)
         if max_cycles is not None:
             cyc = cyc.replace(max_cycles=max_cycles)
+        if cyclic_inertial_number is not None:
+            cyc = cyc.replace(inertial_number=cyclic_inertial_number)
     else:
-        if q_amp is not None or max_cycles is not None:
-            raise ParameterError("q_amp and max_cycles apply to UC1-cyclic only")
+        if q_amp is not None or max_cycles is not None or cyclic_inertial_number is not None:
+            raise ParameterError("q_amp, max_cycles and cyclic_inertial_number apply to UC1-cyclic only")
         mono = MonotonicConfig(p_liquefied=1e3 * prep.p_high / TABLE1.p0)  # 1 % of p'0: 1 kPa at 100 kPa
         if axial_strain_max is not None:
             mono = mono.replace(axial_strain_max=axial_strain_max)

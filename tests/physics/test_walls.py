@@ -166,10 +166,11 @@ def test_controls_refuse_the_wrong_boundary(walled_sample):
 
 def test_walled_interior_against_a_periodic_sample_of_the_same_preparation():
     """The same preparation (UC1's μ_prep, cloud 0.45, 1000 particles, one seed) in walls and in a
-    periodic cell: the walled box's global void ratio is raised by the loose wall zone, its interior
-    region is the same material as the periodic sample (equal within 0.03 at this size, where the
-    interior holds a few hundred spheres; the book's model chapter shows the quick-scale seeds) and
-    carries the applied stress."""
+    periodic cell: the walled box's global void ratio is raised by the loose wall zone; its interior
+    region is close to the periodic sample and carries the applied stress.  "Close" is 0.05 in e: the
+    interior of a walled sample comes out denser than the periodic one by 0.015 (this case) to 0.03
+    (quick scale, seeds 1–2), which the model chapter's study table shows; a walled cloud mapped into
+    the box (the bug this test was written for) made it 0.076 denser here."""
     import numba
 
     from liqdem import presets
@@ -183,5 +184,5 @@ def test_walled_interior_against_a_periodic_sample_of_the_same_preparation():
         e[boundary] = out.sim.measure()
     w, per = e["walls"], e["periodic"]
     assert w.void_ratio_interior < w.void_ratio and per.void_ratio < w.void_ratio
-    assert abs(w.void_ratio_interior - per.void_ratio) < 0.03, (w.void_ratio_interior, per.void_ratio)
+    assert abs(w.void_ratio_interior - per.void_ratio) < 0.05, (w.void_ratio_interior, per.void_ratio)
     assert w.p_interior == pytest.approx(100e3, rel=0.15)

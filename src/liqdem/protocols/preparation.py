@@ -112,9 +112,8 @@ def _cloud(cfg, material, integration, seed):
     In a wall box the cloud is the periodic cloud itself, unwrapped and placed in a box wider by the
     largest full radius R_max on each side (x' = x + R_max, side L + 2R_max): no sphere touches a wall
     even at full size, and the interior starts at the same solid fraction as the periodic cloud,
-    ``initial_solid_fraction``, so "the same preparation" means the same material away from the walls
-    (the box's global solid fraction is lower, φ·(L/(L + 2R_max))³; the loose layer along the walls is
-    the wall effect being measured).  Mapping the cloud into the box instead would compress it by a
+    ``initial_solid_fraction``: both boundaries start from the same material away from the walls
+    (the box's global solid fraction is lower, φ·(L/(L + 2R_max))³).  Mapping the cloud into the box instead would compress it by a
     size-dependent factor (by 20 % in volume at 1000 particles)."""
     rng = np.random.default_rng(seed)
     radii = 0.5 * gradation_diameters(cfg.n_particles, rng, cfg.d_min, cfg.d50, cfg.d_max)
