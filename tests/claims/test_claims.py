@@ -4,9 +4,10 @@ Each asserts that :mod:`liqdem.claims`, with the criteria and tolerances stated 
 claim reproduced; the claims are those of its registry (``claims.ids()``).  A claim that does not
 reproduce at this scale is marked ``xfail`` (not strict) in ``XFAIL_CI``, keyed by claim id, with
 our numbers; the criteria are never loosened to make a test pass.  The numbers in the reasons are
-from the ci data of 2026-12-15 (blocked pair kernel, calibrated preparation, lever arm μ_r·a: void
-ratios 0.734 / 0.787 / 0.779 against the paper's 0.745 / 0.783 / 0.792); an xfail that later passes
-shows as XPASS.  The book's status chapter shows the same table for the book's data.
+from the ci data of 2026-12-17 on an AVX2 machine (calibrated preparation, compressions at I = 1e-3,
+lever arm μ_r·a: void ratios 0.759 / 0.777 / 0.791 against the paper's 0.745 / 0.783 / 0.792; the
+results are chaotic, so another CPU's rounding gives another, equally valid draw); an xfail that
+passes shows as XPASS.  The book's status chapter shows the same table for the book's data.
 """
 
 import pytest
@@ -17,23 +18,22 @@ pytestmark = pytest.mark.claims
 
 XFAIL_CI = {  # claim id -> why it is expected not to hold at ci scale (the only list of expected failures)
     "UC2-quasi-steady-state":
-        "ci (N = 1000, e = 0.787 with the calibrated preparation): UC2 flows like UC3 - after its peak q "
-        "falls by 75 kPa to p' = 1 kPa at gamma = 9.7 % with no quasi-steady state; in our model the "
-        "flow/no-flow boundary lies between e = 0.743 and 0.768 (src/liqdem/data/calibration_ci.json), the "
-        "paper's between 0.783 and 0.792",
+        "ci (N = 1000, e = 0.777 with the calibrated preparation): UC2 flows like UC3 - after its peak q "
+        "falls by 71.5 kPa to p' = 1.0 kPa at gamma = 9.6 % with no quasi-steady state; our flow/no-flow "
+        "boundary lies below the paper's (between 0.783 and 0.792), see the model chapter's study",
     "UC2-force-trends":
-        "ci: before the p' minimum the mean falls (-2.3 mN) and the COV rises (+0.047) as in the paper, but "
+        "ci: before the p' minimum the mean falls (-2.28 mN) and the COV rises (+0.12) as in the paper, but "
         "UC2 liquefies, so there is no 'after the quasi-steady state' branch",
     "UC1-force-trends":
-        "ci: the mean falls to its minimum at gamma = 6.7 % then rises (+10.1 mN) as in the paper, but the "
-        "COV does not keep rising: -0.038 last vs first third (noise 0.004)",
+        "ci: the mean falls to its minimum at gamma = 11.3 % then rises (+1.44 mN) as in the paper, but the "
+        "COV does not keep rising: -0.026 last vs first third (noise 0.004)",
     "UC1-cyclic-first-loading":
-        "ci: on the first loading fn_mean matches UC1 within 0.7 % but fn_cov differs by up to 5.0 % "
+        "ci: on the first loading fn_mean matches UC1 within 1.0 % but fn_cov differs by up to 5.1 % "
         "(tolerance 5 %)",
     "loose-liquefies-dense-does-not":
-        "ci: UC3 liquefies (p'_min 1 % of p'0) and UC1 does not (63 %), but the void ratios come out "
-        "UC1 0.734, UC2 0.787, UC3 0.779: at N = 1000 the preparation's scatter (about +-0.01) exceeds the "
-        "0.009 between the paper's medium and loose targets, so UC2 and UC3 can swap",
+        "ci: UC3 liquefies and UC1 does not, but at N = 1000 the preparation's scatter (about +-0.01) "
+        "exceeds the 0.009 between the paper's medium and loose targets, so UC2 and UC3 can swap (in the "
+        "2026-12-17 data they do not: 0.759 / 0.777 / 0.791, and the claim holds)",
 }
 
 
