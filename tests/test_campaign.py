@@ -186,3 +186,15 @@ def test_the_cyclic_cap_can_be_overridden_for_the_rate_check():
     assert "cyclic_inertial_number" not in mono                     # monotonic cases ignore it
     with pytest.raises(ParameterError, match="cyclic_inertial_number"):
         parse_spec({"name": "x", "out": "o", "grid": {"seed": [1]}, "overrides": {"cyclic_inertial_number": 2}})
+
+
+def test_the_time_step_fraction_can_be_gridded():
+    from pathlib import Path
+
+    from liqdem import presets
+    from liqdem.campaign import case_kwargs
+    spec = load_spec(Path(__file__).resolve().parents[1] / "book" / "campaigns" / "dt_convergence.yaml")
+    got = {(pt["test"], presets.case(**case_kwargs(pt, spec.overrides)).integration.dt_fraction) for pt in spec.cases()}
+    assert got == {(t, f) for t in ("UC3", "UC1-cyclic") for f in (0.2, 0.3, 0.4)}
+    with pytest.raises(ParameterError, match="grid.dt_fraction"):
+        parse_spec({"name": "x", "out": "o", "grid": {"dt_fraction": [1.5]}})

@@ -4,7 +4,8 @@ A SPEC file (YAML or TOML) names the grid::
 
     name: uc1_seeds            # the combined file is OUT/<name>.nc
     out: runs/uc1_seeds        # relative paths are relative to the SPEC file's directory
-    grid:                      # any of: test, seed, scale, q_amp_kpa, mu_prep, boundary, lever_arm (lists)
+    grid:                      # any of: test, seed, scale, q_amp_kpa, mu_prep, boundary, lever_arm,
+                               # dt_fraction (lists)
       test: [UC1]
       seed: [1, 2, 3]
       scale: [ci]
@@ -52,9 +53,9 @@ from pathlib import Path
 
 from .params import ParameterError
 
-GRID_NAMES = ("test", "seed", "scale", "q_amp_kpa", "mu_prep", "boundary", "lever_arm")
+GRID_NAMES = ("test", "seed", "scale", "q_amp_kpa", "mu_prep", "boundary", "lever_arm", "dt_fraction")
 GRID_DEFAULTS = {"test": "UC1", "seed": 1, "scale": "quick", "q_amp_kpa": None, "mu_prep": None,
-                 "boundary": None, "lever_arm": None}
+                 "boundary": None, "lever_arm": None, "dt_fraction": None}
 OVERRIDES = ("max_cycles", "axial_strain_max", "n_particles", "p0_kpa", "lever_arm", "boundary",
              "mu_prep_source", "initial_solid_fraction", "wall_friction", "cyclic_inertial_number")
 SUMMARY_VARS = {  # name: (units, long_name)
@@ -78,7 +79,8 @@ COORD_ATTRS = {"test": ("", "test id"), "seed": ("1", "seed of the random cloud"
                "scale": ("", "sample scale"), "q_amp_kpa": ("kPa", "cyclic deviator amplitude (CSR x 2 p0)"),
                "mu_prep": ("1", "friction during the compression to 20 kPa"),
                "boundary": ("", "specimen boundary (periodic or walls)"),
-               "lever_arm": ("", "reading of the rolling lever arm")}
+               "lever_arm": ("", "reading of the rolling lever arm"),
+               "dt_fraction": ("1", "time step as a fraction of the stable step of the stiffest mode")}
 
 
 @dataclass
@@ -138,7 +140,9 @@ def _check_value(name, v):
         return v
     elif isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
         _err(f"grid.{name}", f"{v!r} is not a finite number")
-    return float(v) if name in ("q_amp_kpa", "mu_prep") else v
+    if name == "dt_fraction" and not 0 < v <= 1:
+        _err("grid.dt_fraction", f"{v!r} must be in (0, 1]")
+    return float(v) if name in ("q_amp_kpa", "mu_prep", "dt_fraction") else v
 
 
 def parse_spec(d: dict, base: Path | str = ".") -> Spec:
@@ -225,7 +229,7 @@ def case_kwargs(pt: dict, overrides: dict) -> dict:
         kw["mu_prep"] = pt["mu_prep"]
     if pt["q_amp_kpa"] is not None:
         kw["q_amp"] = pt["q_amp_kpa"] * 1e3
-    for k in ("boundary", "lever_arm"):
+    for k in ("boundary", "lever_arm", "dt_fraction"):
         if pt.get(k) is not None:
             kw[k] = pt[k]
     for k, v in overrides.items():

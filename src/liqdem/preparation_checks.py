@@ -48,11 +48,12 @@ class Job:
 
 
 def default_jobs(lever_arm: str = "contact_radius", rate_seeds=(1,), paper_seeds=(1, 2, 3),
-                 rate_samples=("UC1", "UC3")) -> list[Job]:
-    """The rate check (``rate_samples`` × periodic/walls × ``rate_seeds`` × :data:`RATE_FACTORS`, quick)
-    and the paper-scale walled samples (UC1–UC3 × ``paper_seeds``)."""
+                 rate_samples=("UC1", "UC3"), wall_rate_factors=()) -> list[Job]:
+    """The rate check (``rate_samples`` × periodic/walls × ``rate_seeds`` × :data:`RATE_FACTORS`, quick;
+    walls also at ``wall_rate_factors``) and the paper-scale walled samples (UC1–UC3 × ``paper_seeds``)."""
     jobs = [Job("rate", s, b, seed, "quick", lever_arm, f)
-            for s in rate_samples for b in ("periodic", "walls") for seed in rate_seeds for f in RATE_FACTORS]
+            for s in rate_samples for b in ("periodic", "walls") for seed in rate_seeds
+            for f in RATE_FACTORS + (tuple(wall_rate_factors) if b == "walls" else ())]
     jobs += [Job("paper_walls", s, "walls", seed, "paper", lever_arm, 1.0)
              for s in ("UC1", "UC2", "UC3") for seed in paper_seeds]
     return jobs
@@ -155,10 +156,13 @@ def main(argv=None) -> int:  # pragma: no cover - used by `make beyond`
     ap.add_argument("--rate-seeds", default="1", help="seeds of the rate check, comma separated (default: 1)")
     ap.add_argument("--paper-seeds", default="1,2,3",
                     help="seeds of the paper-scale walled samples, comma separated (default: 1,2,3)")
+    ap.add_argument("--wall-rate-factors", default="0.25",
+                    help="further rate factors of the walled rate check, comma separated (default: 0.25)")
     ap.add_argument("--quiet", action="store_true", help="no progress bar")
     a = ap.parse_args(argv)
     seeds = lambda s: tuple(int(x) for x in s.split(",") if x)  # noqa: E731
-    jobs = default_jobs(a.lever_arm, seeds(a.rate_seeds), seeds(a.paper_seeds))
+    jobs = default_jobs(a.lever_arm, seeds(a.rate_seeds), seeds(a.paper_seeds),
+                        wall_rate_factors=tuple(float(x) for x in a.wall_rate_factors.split(",") if x))
     print(run(jobs, Path(a.work), Path(a.out), a.workers, a.quiet))
     return 0
 

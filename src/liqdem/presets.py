@@ -116,7 +116,8 @@ def case(test_id: str, scale: str = "quick", seed: int = 1, *, p0: float | None 
          mu_prep: float | None = None, lever_arm: str = ROLLING_LEVER_ARM,
          n_particles: int | None = None, mu_prep_source: str = DEFAULT_MU_PREP_SOURCE,
          initial_solid_fraction: float | None = None, boundary: str = "periodic",
-         wall_friction: float | None = None, cyclic_inertial_number: float | None = None) -> Case:
+         wall_friction: float | None = None, cyclic_inertial_number: float | None = None,
+         dt_fraction: float | None = None) -> Case:
     """The configuration of one test with the user's overrides (SI units: p0 and q_amp in Pa).
 
     ``mu_prep_source`` picks the preparation: ``"calibrated"`` – :data:`MU_PREP_CALIBRATED` for the
@@ -124,7 +125,8 @@ def case(test_id: str, scale: str = "quick", seed: int = 1, *, p0: float | None 
     :data:`MU_PREP` with the default cloud (``PreparationConfig.initial_solid_fraction``).  An explicit
     ``mu_prep`` or ``initial_solid_fraction`` overrides either.  ``boundary`` ("periodic" or "walls")
     and ``wall_friction`` are those of :class:`~liqdem.protocols.preparation.PreparationConfig`;
-    ``cyclic_inertial_number`` replaces UC1-cyclic's cap on the inertial number (for the rate check).
+    ``cyclic_inertial_number`` replaces UC1-cyclic's cap on the inertial number (for the rate check);
+    ``dt_fraction`` the time step's fraction of the stable step (for the time-step convergence check).
     """
     if test_id not in TESTS:
         raise ParameterError(f"test {test_id!r} is not one of {', '.join(TESTS)}")
@@ -173,4 +175,5 @@ def case(test_id: str, scale: str = "quick", seed: int = 1, *, p0: float | None 
             mono = mono.replace(axial_strain_max=axial_strain_max)
     if test_id == "UC1-cyclic" and axial_strain_max is not None:
         raise ParameterError("axial_strain_max applies to the monotonic tests only")
-    return Case(test_id, scale, int(seed), material(lever_arm), integration(), prep, mono, cyc)
+    it = integration() if dt_fraction is None else integration().replace(dt_fraction=dt_fraction)
+    return Case(test_id, scale, int(seed), material(lever_arm), it, prep, mono, cyc)
