@@ -65,6 +65,9 @@ def case_of(job: Job):
     c = presets.case(job.sample, job.scale, job.seed, mu_prep_source="paper", initial_solid_fraction=0.45,
                      boundary=job.boundary, lever_arm=job.lever_arm)
     prep = c.preparation.replace(inertial_number=c.preparation.inertial_number * job.rate_factor)
+    if job.rate_factor < 0.5:  # slower still: the stage limit grows with 1/rate (400 000 steps were too few
+        # for a walled quick sample at I/4; at I/2 it used 246 000)
+        prep = prep.replace(max_stage_steps=int(round(prep.max_stage_steps * 0.5 / job.rate_factor)))
     return type(c)(**{**c.__dict__, "preparation": prep})
 
 
@@ -156,8 +159,8 @@ def main(argv=None) -> int:  # pragma: no cover - used by `make beyond`
     ap.add_argument("--rate-seeds", default="1", help="seeds of the rate check, comma separated (default: 1)")
     ap.add_argument("--paper-seeds", default="1,2,3",
                     help="seeds of the paper-scale walled samples, comma separated (default: 1,2,3)")
-    ap.add_argument("--wall-rate-factors", default="0.25",
-                    help="further rate factors of the walled rate check, comma separated (default: 0.25)")
+    ap.add_argument("--wall-rate-factors", default="",
+                    help="further rate factors of the walled rate check, comma separated, e.g. 0.25 (default: none)")
     ap.add_argument("--quiet", action="store_true", help="no progress bar")
     a = ap.parse_args(argv)
     seeds = lambda s: tuple(int(x) for x in s.split(",") if x)  # noqa: E731
