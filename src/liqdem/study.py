@@ -71,8 +71,10 @@ def row_summary(ds, boundary: str, lever_arm: str, paper_walls: dict) -> dict:
         out[f"e_{s}"] = e[s]
         if "void_ratio_interior_before_shear" in r:
             out[f"e_interior_{s}"] = np.where(done[i], r["void_ratio_interior_before_shear"].values[i], np.nan)
-        codes = np.where(done[i], r["response"].values[i], -1) if "response" in r else np.full(len(seeds), -1)
-        out[f"response_{s}"] = [RESPONSES[c] if c >= 0 else None for c in codes]
+        # the file's _FillValue (−1) reads back as NaN in a float array
+        codes = (np.where(done[i], r["response"].values[i].astype(float), np.nan) if "response" in r
+                 else np.full(len(seeds), np.nan))
+        out[f"response_{s}"] = [RESPONSES[int(c)] if np.isfinite(c) and c >= 0 else None for c in codes]
     i = tests.index("UC1-cyclic")
     out["n_l"] = np.where(done[i], r["initial_liquefaction_cycle"].values[i], np.nan)
     out["ordered"] = [bool(e["UC1"][k] < e["UC2"][k] < e["UC3"][k]) if not np.isnan([e[s][k] for s in SAMPLES]).any()
