@@ -46,7 +46,7 @@ def test_campaign_runs_fails_one_resumes_and_combines(tmp_path):
         h = xr.load_dataset(tmp_path / "out" / "cases" / f"test=UC1__seed={s}__scale=ci__mu_prep=0.143" / "UC1.nc")
         want = classify(h["q"].values, h["p"].values, h["axial_strain"].values)["classification"]
         assert RESPONSES[int(ok["response"].sel(seed=s))] == want
-    assert np.all(ds.sel(mu_prep=-1.0)["response"].values == -1)
+    assert np.all(np.isnan(ds.sel(mu_prep=-1.0)["response"].values))   # the _FillValue (-1) reads as NaN
     assert np.all(np.isnan(ok["void_ratio_interior_before_shear"].values))   # periodic: no interior
     assert np.all(ok["n_particles"].values == 200)
     bad = ds.sel(mu_prep=-1.0)
