@@ -47,7 +47,9 @@ def test_campaign_runs_fails_one_resumes_and_combines(tmp_path):
         want = classify(h["q"].values, h["p"].values, h["axial_strain"].values)["classification"]
         assert RESPONSES[int(ok["response"].sel(seed=s))] == want
     assert np.all(np.isnan(ds.sel(mu_prep=-1.0)["response"].values))   # the _FillValue (-1) reads as NaN
-    assert np.all(np.isnan(ok["void_ratio_interior_before_shear"].values))   # periodic: no interior
+    # the default boundary is walls: the interior region is recorded (in a box of 200 particles it is
+    # under 2 d50 wide, so its value means nothing here; see measure.INTERIOR_MARGIN_D50)
+    assert np.all(np.isfinite(ok["void_ratio_interior_before_shear"].values))
     assert np.all(ok["n_particles"].values == 200)
     bad = ds.sel(mu_prep=-1.0)
     assert np.all(bad["status"].values == 1) and np.all(np.isnan(bad["q_peak"].values))

@@ -1,5 +1,7 @@
 """Compact ensemble files of the 'Beyond the paper' chapter, built from tiny campaigns."""
 
+import json
+
 import numpy as np
 import pytest
 import xarray as xr
@@ -45,6 +47,13 @@ def test_robustness_file(campaigns, tmp_path):
     assert ds["cyc_q"].dims == ("seed", "record") and np.isfinite(ds["cyc_q"].values[:, 0]).all()
     rows = ensemble.claim_table(ds)
     assert all(int(r[1]) + int(r[2]) + int(r[3]) == 2 for r in rows)
+    # the file records the configuration of its runs: here today's default (boundary, reading, μ_prep)
+    from liqdem import presets
+    assert json.loads(ds.attrs["config_boundary"]) == [presets.DEFAULT_BOUNDARY]
+    assert ensemble.default_mismatch(ds) is None
+    old = ds.copy()
+    old.attrs = {k: v for k, v in ds.attrs.items() if not k.startswith("config_")}
+    assert "before the files recorded" in ensemble.default_mismatch(old)
 
 
 def test_csr_and_size_files(campaigns, tmp_path):
@@ -60,6 +69,12 @@ def test_csr_and_size_files(campaigns, tmp_path):
     size = xr.load_dataset(paths["size"])
     assert list(size["scale"].values) == ["ci"] and list(size["size_test"].values) == ["UC1", "UC3"]
     assert size["size_q"].dims == ("size_test", "scale", "seed", "gamma")
+    assert ensemble.default_mismatch(size) is None     # (here the robustness runs replace size_ci's at ci)
+    other = size.copy()
+    other.attrs["config_mu_prep"] = json.dumps({"UC1": [0.15], "UC3": json.loads(size.attrs["config_mu_prep"])["UC3"]})
+    assert ensemble.default_mismatch(other).startswith("μ_prep of UC1 [0.15] (default ")
+    other.attrs["config_boundary"] = json.dumps(["periodic"])
+    assert "boundary ['periodic'] (default ['walls'])" in ensemble.default_mismatch(other)
     for p in paths.values():
         assert p.stat().st_size < 2e6
         with xr.open_dataset(p) as d:

@@ -4,6 +4,7 @@ import numpy as np
 import xarray as xr
 
 from liqdem import preparation_checks as pc
+from liqdem import presets
 from liqdem.schema import validate_file
 
 
@@ -15,6 +16,9 @@ def test_default_jobs_cover_the_rate_check_and_the_paper_scale_walls():
     assert {(j.sample, j.seed) for j in paper} == {(s, k) for s in ("UC1", "UC2", "UC3") for k in (1, 2, 3)}
     assert all(j.scale == "paper" and j.boundary == "walls" for j in paper)
     assert len({j.name for j in jobs}) == len(jobs)
+    default = [j for j in pc.default_jobs(default_seeds=(1, 2)) if j.group == "paper_default"]
+    assert {(j.sample, j.seed) for j in default} == {(s, k) for s in ("UC1", "UC2", "UC3") for k in (1, 2)}
+    assert all(pc.case_of(j).preparation == presets.case(j.sample, "paper", j.seed).preparation for j in default)
 
 
 def test_a_job_prepares_its_sample_at_the_halved_rate_and_the_table_validates(tmp_path):
@@ -34,3 +38,37 @@ def test_a_job_prepares_its_sample_at_the_halved_rate_and_the_table_validates(tm
     assert validate_file(out) == []
     with xr.open_dataset(out) as ds:
         assert ds.sizes["run"] == 2 and np.all(ds["void_ratio"].values == row["void_ratio"])
+
+
+def _row(job, e, e_int, steps):
+    return {**job.__dict__, "inertial_number": 1e-3 * job.rate_factor, "mu_prep": 0.12, "n_particles": 4000,
+            "void_ratio": e, "void_ratio_interior": e_int, "steps_compression_low": steps,
+            "steps_compression_high": 10, "converged": 1, "preparation_wall_s": 1.0, "wall_s": 1.0,
+            "git_commit": "x"}
+
+
+def test_rate_pairs_pair_each_sample_across_rate_factors_and_find_the_worst_change():
+    nan = float("nan")
+    rows = [_row(pc.Job("rate", "UC1", "periodic", 1, "quick", "contact_radius", 1.0), 0.70, nan, 100),
+            _row(pc.Job("rate", "UC1", "periodic", 1, "quick", "contact_radius", 0.5), 0.698, nan, 210),
+            _row(pc.Job("rate", "UC1", "walls", 1, "quick", "contact_radius", 1.0), 0.76, 0.66, 120),
+            _row(pc.Job("rate", "UC1", "walls", 1, "quick", "contact_radius", 0.5), 0.766, 0.68, 250),
+            _row(pc.Job("rate", "UC1", "walls", 1, "quick", "contact_radius", 0.25), 0.767, 0.69, 520),
+            _row(pc.Job("rate", "UC3", "walls", 2, "quick", "contact_radius", 1.0), 0.81, 0.72, 90),  # no I/2: unpaired
+            _row(pc.Job("paper_walls", "UC1", "walls", 1, "paper", "contact_radius", 1.0), 0.72, 0.66, 300)]
+    pairs = pc.rate_pairs(pc.table(rows))
+    assert [(p["sample"], p["boundary"], p["seed"]) for p in pairs] == [("UC1", "periodic", 1), ("UC1", "walls", 1)]
+    per, walls = pairs
+    assert np.isclose(per["de"], -0.002) and np.isnan(per["de_interior"]) and per["steps_low"] == {1.0: 100, 0.5: 210}
+    assert np.isclose(walls["de"], 0.006) and np.isclose(walls["de_interior"], 0.02)
+    assert list(walls["e"]) == [1.0, 0.5, 0.25] and walls["inertial_number"] == 1e-3
+    assert np.isclose(pc.worst_rate_change(pairs, "periodic"), 0.002)
+    assert np.isclose(pc.worst_rate_change(pairs, "walls", interior=True), 0.02)
+    assert np.isnan(pc.worst_rate_change(pairs, "periodic", interior=True))
+    assert np.isnan(pc.worst_rate_change(pairs, "nonexistent"))
+    # the committed table: UC1 and UC3, periodic and walls, each at I and I/2
+    from liqdem import figures
+    f = figures.repo_root() / "book" / "data" / "beyond" / "preparation_checks.nc"
+    with xr.open_dataset(f) as ds:
+        committed = pc.rate_pairs(ds.load())
+    assert len(committed) == 4 and {p["boundary"] for p in committed} == {"periodic", "walls"}

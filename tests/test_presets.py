@@ -1,84 +1,95 @@
-"""Presets: Table 1 is the one source of the paper's values; the calibrated μ_prep come from their record."""
+"""Presets: Table 1 is the one source of the paper's values; the calibrated μ_prep come from their records."""
 
 import json
 
+import numpy as np
 import pytest
 
-from liqdem.params import ParameterError
+from liqdem import presets, seed_calibration
+from liqdem.params import LEVER_ARMS, ParameterError
 
-from liqdem import calibration, presets
-from liqdem.params import LEVER_ARMS
-
-RECORD = json.loads(presets.calibration_file("ci").read_text())
+DEFAULT_ROW = (presets.DEFAULT_BOUNDARY, presets.ROLLING_LEVER_ARM)
 
 
-def test_calibration_record_is_package_data():
-    f = presets.calibration_file("ci")
+def test_the_default_row_has_a_calibration_record_in_package_data():
+    assert DEFAULT_ROW in presets.CALIBRATIONS
+    f = presets.calibration_file(*DEFAULT_ROW)
     assert f.parent.name == "data" and f.parent.parent.name == "liqdem" and f.is_file()
+    assert presets.DEFAULT_MU_PREP_SOURCE == "calibrated"
 
 
-def test_record_was_made_for_what_presets_uses():
-    """Targets, paper values, cloud and scale of the record are those of Table 1 and the presets."""
-    assert RECORD["targets"] == presets.TARGET_VOID_RATIO
-    assert RECORD["paper_mu_prep"] == presets.MU_PREP
-    assert (RECORD["scale"], RECORD["seed"], RECORD["n_particles"]) == ("ci", 1, presets.SCALES["ci"])
-    assert RECORD["chosen_lever_arm"] == presets.ROLLING_LEVER_ARM
-    assert presets.CLOUD_SOLID_FRACTION_CALIBRATED == RECORD["initial_solid_fraction"] == 0.3
-    for arm, r in RECORD["lever_arms"].items():
-        assert r["initial_solid_fraction"] == RECORD["initial_solid_fraction"], arm
-
-
-CALIBRATED_ARMS = tuple(RECORD["lever_arms"])
-"""The readings the calibration record covers (a reading added later, such as "overlap", has none)."""
-
-
-@pytest.mark.parametrize("arm", CALIBRATED_ARMS)
-def test_calibrated_mu_prep_reproduces_the_record(arm):
-    """Each calibrated μ_prep is an evaluation of the record whose void ratio is within the record's
-    tolerance of the paper's; presets holds exactly that float."""
-    r = RECORD["lever_arms"][arm]
-    assert set(presets.MU_PREP_CALIBRATED[arm]) == set(presets.SAMPLES)
+@pytest.mark.parametrize("row", sorted(presets.CALIBRATIONS))
+def test_each_record_was_made_for_a_study_row_on_a_seed_ensemble(row):
+    """Quick scale, ≥ 3 seeds, the study's cloud and protocol; targets are the paper's e plus the
+    recorded offsets; the paper's μ_prep were evaluated first."""
+    rec = presets.CALIBRATIONS[row]
+    assert (rec["row"]["boundary"], rec["row"]["lever_arm"]) == row
+    assert rec["row"]["scale"] == "quick" and len(rec["row"]["seeds"]) >= 3
+    assert rec["row"]["initial_solid_fraction"] == presets.STUDY_CLOUD
+    assert rec["paper_e"] == presets.TARGET_VOID_RATIO and rec["paper_mu_prep"] == presets.MU_PREP
     for s in presets.SAMPLES:
-        mu = presets.MU_PREP_CALIBRATED[arm][s]
-        assert mu == r["samples"][s]["mu_prep"]
-        hits = [e for e in r["evaluations"] if e["mu_prep"] == mu]
+        assert rec["targets"][s] == pytest.approx(presets.TARGET_VOID_RATIO[s] + rec["target_offsets"][s], abs=1e-12)
+    evaluated = {e["mu_prep"] for e in rec["evaluations"]}
+    assert set(presets.MU_PREP.values()) <= evaluated
+    if row[0] == "periodic":
+        assert all(v == 0.0 for v in rec["target_offsets"].values())
+
+
+@pytest.mark.parametrize("row", sorted(presets.CALIBRATIONS))
+def test_calibrated_mu_prep_is_an_evaluation_whose_seed_mean_meets_the_target(row):
+    rec = presets.CALIBRATIONS[row]
+    for s, mu in presets.calibrated_mu_prep(rec).items():
+        hits = [e for e in rec["evaluations"] if e["mu_prep"] == mu]
         assert len(hits) == 1 and hits[0]["converged"]
-        assert abs(hits[0]["e"] - presets.TARGET_VOID_RATIO[s]) <= RECORD["tol"]
-        assert hits[0]["e"] == r["samples"][s]["e"]
+        assert hits[0]["seeds"] == rec["row"]["seeds"]
+        assert np.mean(hits[0]["e_seeds"]) == pytest.approx(hits[0]["e"], abs=1e-12)
+        assert abs(hits[0]["e"] - rec["targets"][s]) <= rec["tol"]
 
 
-def test_case_uses_the_calibrated_preparation():
-    for arm in CALIBRATED_ARMS:
+def test_case_uses_the_calibrated_preparation_at_every_scale():
+    rec = presets.CALIBRATIONS[DEFAULT_ROW]
+    table = presets.calibrated_mu_prep(rec)
+    for scale in presets.SCALES:
         for t in presets.TESTS:
-            prep = presets.case(t, "ci", lever_arm=arm).preparation
-            assert prep.mu_prep == RECORD["lever_arms"][arm]["samples"][presets.sample_of(t)]["mu_prep"]
-            assert prep.initial_solid_fraction == RECORD["initial_solid_fraction"]
+            c = presets.case(t, scale)
+            assert c.preparation.boundary == presets.DEFAULT_BOUNDARY
+            assert c.material.rolling.lever_arm == presets.ROLLING_LEVER_ARM
+            assert c.preparation.mu_prep == table[presets.sample_of(t)]
+            assert c.preparation.initial_solid_fraction == rec["row"]["initial_solid_fraction"]
 
 
-def test_a_reading_without_calibration_needs_the_paper_preparation():
-    uncalibrated = [arm for arm in LEVER_ARMS if arm not in CALIBRATED_ARMS]
-    assert uncalibrated == ["overlap"]
-    with pytest.raises(ParameterError, match="no calibrated mu_prep"):
-        presets.case("UC1", "ci", lever_arm="overlap")
-    assert presets.case("UC1", "ci", lever_arm="overlap", mu_prep_source="paper").preparation.mu_prep == 0.12
+def test_a_row_without_calibration_needs_the_paper_preparation():
+    missing = [(b, a) for b in ("periodic", "walls") for a in LEVER_ARMS if (b, a) not in presets.CALIBRATIONS]
+    assert missing
+    b, a = missing[0]
+    with pytest.raises(ParameterError, match=f"boundary='{b}', lever_arm='{a}'"):
+        presets.case("UC1", "ci", lever_arm=a, boundary=b)
+    c = presets.case("UC1", "ci", lever_arm=a, boundary=b, mu_prep_source="paper")
+    assert c.preparation.mu_prep == 0.12 and c.preparation.initial_solid_fraction == presets.STUDY_CLOUD
+    assert presets.case("UC1", "ci", lever_arm=a, boundary=b, mu_prep=0.15).preparation.mu_prep == 0.15
 
 
 def test_only_samples_within_tolerance_are_taken():
-    rec = {"lever_arms": {"radius": {"samples": {"UC1": {"mu_prep": 0.1, "within_tol": True},
-                                                 "UC2": {"mu_prep": 0.3, "within_tol": False}}}}}
-    assert presets.calibrated_mu_prep(rec) == {"radius": {"UC1": 0.1}}
+    rec = {"samples": {"UC1": {"mu_prep": 0.1, "within_tol": True}, "UC2": {"mu_prep": 0.3, "within_tol": False}}}
+    assert presets.calibrated_mu_prep(rec) == {"UC1": 0.1}
 
 
-def test_calibration_writes_where_presets_reads(tmp_path, monkeypatch):
-    """The calibration's default output is the file presets loads (no lever arm run: nothing simulated)."""
+def test_the_seed_calibration_writes_where_presets_reads(tmp_path, monkeypatch):
+    """Its default output is a record presets loads (evaluations faked: nothing simulated)."""
+    def fake(row, jobs, samples_dir, workers=2):
+        return [{"mu_prep": float(mu), "e": 0.6 + 0.7 * mu, "e_std": 0.0, "e_seeds": [0.6 + 0.7 * mu] * 3,
+                 "e_interior": None, "seeds": list(row.seeds), "converged": True, "wall_s": 0.0, "files": []}
+                for mu in jobs]
     monkeypatch.setattr(presets, "DATA_DIR", tmp_path)
-    assert calibration.main(["--scale", "ci", "--lever-arms", "", "--no-paper-check", "--no-tests"]) == 0
-    written = json.loads(presets.calibration_file("ci").read_text())
-    assert presets.calibration_file("ci").parent == tmp_path
-    assert written["initial_solid_fraction"] == calibration.DILUTE_CLOUD
-    assert written["targets"] == presets.TARGET_VOID_RATIO
-    assert presets.calibrated_mu_prep(written) == {}
-    assert not list(tmp_path.glob("*.tmp"))
+    monkeypatch.setattr(seed_calibration, "evaluate", fake)
+    assert seed_calibration.main(["--boundary", "periodic", "--lever-arm", "overlap", "--seeds", "1,2,3"]) == 0
+    loaded = presets.load_calibrations(tmp_path)
+    assert list(loaded) == [("periodic", "overlap")] and not list(tmp_path.glob("*.tmp"))
+    table = presets.calibrated_mu_prep(loaded[("periodic", "overlap")])
+    for s, mu in table.items():
+        assert abs(0.6 + 0.7 * mu - presets.TARGET_VOID_RATIO[s]) <= 0.005
+    assert json.loads(presets.calibration_file("periodic", "overlap").read_text())["target_offsets"] == \
+        {"UC1": 0.0, "UC2": 0.0, "UC3": 0.0}
 
 
 def test_table1_renders_every_field_with_its_unit():

@@ -178,3 +178,16 @@ def test_corrupted_files_give_lines_not_tracebacks(tmp_path_factory, small_histo
     assert how == "returned" and rc in (0, 1, 2) and len(err) <= 1, err
     rc, how, err = _run_main(["validate", str(f)])
     assert how == "returned" and rc in (0, 1) and all(line.startswith(f"{f}: ") for line in err), err
+
+
+def test_d50_is_the_mass_median_and_follows_the_radii_when_they_change(sample):
+    import numpy as np
+
+    from liqdem.packing import mass_median_diameter
+    d = 2.0 * sample.radius
+    assert sample.d50 == mass_median_diameter(d)
+    mass = d ** 3 / np.sum(d ** 3)                   # half the solid mass below d50, half at or above
+    assert np.sum(mass[d < sample.d50]) < 0.5 <= np.sum(mass[d <= sample.d50])
+    before = sample.d50
+    sample.set_radii(sample.radius * 0.9)            # in place, as the radius expansion does
+    assert np.isclose(sample.d50, 0.9 * before, rtol=1e-12)

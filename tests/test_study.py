@@ -53,3 +53,15 @@ def test_rows_distances_and_the_closest_row(tmp_path):
     table = study.table_rows(rows)
     assert len(table) == 4 and all(len(t) == len(study.TABLE_HEADER) for t in table)
     assert "DDD QQQ FFF" in [t[6] for t in table]
+
+
+def test_the_default_configuration_is_the_closest_row_of_the_committed_study():
+    """presets' default boundary and lever arm are what the study's committed files decide."""
+    from liqdem import figures, presets
+    beyond = figures.repo_root() / "book" / "data" / "beyond"
+    rows = study.rows(study.load(beyond), xr.load_dataset(beyond / "preparation_checks.nc"))
+    best = study.closest(rows)
+    assert best is not None
+    assert (best["boundary"], best["lever_arm"]) == (presets.DEFAULT_BOUNDARY, presets.ROLLING_LEVER_ARM)
+    # no row within ±0.01 of the paper: the reason the default row's μ_prep is calibrated
+    assert best["distance"] > 0.01 and (presets.DEFAULT_BOUNDARY, presets.ROLLING_LEVER_ARM) in presets.CALIBRATIONS

@@ -16,8 +16,9 @@ Only the preparation is calibrated; the shear parameters (G, ν, μ, J_n, μ_r, 
 Stresses are in Pa, strains and void ratios dimensionless, times in seconds (wall clock).
 
 Command line: ``python -m liqdem.calibration --scale ci --lever-arms contact_radius`` (``--help``); the
-record goes to :func:`liqdem.presets.calibration_file`, where :data:`liqdem.presets.MU_PREP_CALIBRATED`
-is read from.
+record goes to ``data/calibration/calibration_<scale>.json``.  This is a single-seed exploration; the
+calibration the presets use is made on a seed ensemble by :mod:`liqdem.seed_calibration`, which
+shares this module's secant (:func:`_propose`) and whose records are package data.
 """
 
 from __future__ import annotations
@@ -47,14 +48,15 @@ MAX_STEP = 0.03
 """Largest μ_prep step (1) of an extrapolation outside a bracket."""
 
 DILUTE_CLOUD = 0.30
-"""Solid fraction (1) of the initial cloud the calibration searches with (``--initial-solid-fraction``);
-the record stores it and :data:`liqdem.presets.CLOUD_SOLID_FRACTION_CALIBRATED` reads it back."""
+"""Solid fraction (1) of the initial cloud this exploration searches with by default
+(``--initial-solid-fraction``); the record stores it."""
 
 
 def _case(test, scale, seed, mu_prep, lever_arm, isf=None):
-    """The case with the given μ_prep, lever arm and cloud solid fraction (None = config default)."""
+    """The case with the given μ_prep, lever arm and cloud solid fraction (None = config default), in a
+    periodic cell (this exploration's boundary)."""
     return presets.case(test, scale, seed, mu_prep=mu_prep, lever_arm=lever_arm, mu_prep_source="paper",
-                        initial_solid_fraction=isf)
+                        initial_solid_fraction=isf, boundary="periodic")
 
 
 def void_ratio(mu_prep: float, lever_arm: str, work_dir, scale: str = "ci", seed: int = 1,
@@ -220,7 +222,8 @@ def run_cyclic(samples, lever_arm, work_dir, scale="ci", seed=1, initial_solid_f
     """UC1-cyclic on the calibrated UC1 sample; returns the initial-liquefaction cycle (−1: none)."""
     out_dir = Path(work_dir) / lever_arm / "tests"  # beside the UC1 history
     c = presets.case("UC1-cyclic", scale, seed, mu_prep=samples["UC1"]["mu_prep"], lever_arm=lever_arm,
-                     mu_prep_source="paper", initial_solid_fraction=initial_solid_fraction, max_cycles=max_cycles)
+                     mu_prep_source="paper", initial_solid_fraction=initial_solid_fraction, max_cycles=max_cycles,
+                     boundary="periodic")
     ds = _reuse_or_run(c, samples["UC1"]["path"], out_dir)
     s = api.summary(ds)
     r = {"initial_liquefaction_cycle": s["initial_liquefaction_cycle"], "cycles": s["cycles"],
@@ -257,10 +260,10 @@ def main(argv=None) -> int:
     ap.add_argument("--probe", default="", help="UC2 on extra samples, as LEVER:MU_PREP[,LEVER:MU_PREP]")
     ap.add_argument("--work-dir", default=None, help="samples and histories (default data/calibration/<scale>)")
     ap.add_argument("--out", default=None,
-                    help="JSON file (default: src/liqdem/data/calibration_<scale>.json, which liqdem.presets reads)")
+                    help="JSON file (default: data/calibration/calibration_<scale>.json)")
     a = ap.parse_args(argv)
     work = Path(a.work_dir or f"data/calibration/{a.scale}")
-    out = Path(a.out) if a.out else presets.calibration_file(a.scale)
+    out = Path(a.out) if a.out else Path("data/calibration") / f"calibration_{a.scale}.json"
     cmd = "python -m liqdem.calibration " + " ".join(sys.argv[1:] if argv is None else argv)
     isf, t_all, start = a.initial_solid_fraction, time.perf_counter(), None
     prev = json.loads(out.read_text()) if out.exists() else {}
@@ -300,7 +303,7 @@ def main(argv=None) -> int:
     out.parent.mkdir(parents=True, exist_ok=True)
     tmp = out.with_name(out.name + ".tmp")
     tmp.write_text(json.dumps(res, indent=1) + "\n")
-    os.replace(tmp, out)  # atomic: presets reads this file at import
+    os.replace(tmp, out)  # atomic
     print(f"wrote {out} ({res['last_run_s']:.0f} s)")
     return 0
 

@@ -71,8 +71,10 @@ def _allowed(cls, name: str) -> str:
 def _common(p):
     from .paper import ROLLING_LENGTH, ROLLING_LEVER_ARM, TABLE1, Table1
     from .params import LEVER_ARM_READINGS, LEVER_ARMS
-    from .presets import MU_PREP, MU_PREP_CALIBRATED, SCALES, PreparationConfig
-    cal = MU_PREP_CALIBRATED.get(ROLLING_LEVER_ARM, {})
+    from .presets import (CALIBRATIONS, DEFAULT_BOUNDARY, MU_PREP, SCALES, PreparationConfig,
+                          calibrated_mu_prep)
+    rec = CALIBRATIONS.get((DEFAULT_BOUNDARY, ROLLING_LEVER_ARM))
+    cal = calibrated_mu_prep(rec) if rec else {}
     p.add_argument("--scale", default="quick", choices=tuple(SCALES),
                    help="sample size in particles: " + ", ".join(f"{k} = {n}" for k, n in SCALES.items())
                    + " (default: %(default)s)")
@@ -80,7 +82,8 @@ def _common(p):
     p.add_argument("--mu-prep", type=float, default=None, metavar="VALUE",
                    help=f"{_doc(PreparationConfig, 'mu_prep')} (p_low = {TABLE1.p_low / 1e3:g} kPa), in "
                         f"{_allowed(PreparationConfig, 'mu_prep')} (default: the sample's value calibrated for the "
-                        f"lever arm, for {ROLLING_LEVER_ARM}: " + ", ".join(f"{k} {v:.4g}" for k, v in cal.items())
+                        f"boundary and lever arm, for {DEFAULT_BOUNDARY}/{ROLLING_LEVER_ARM}: "
+                        + ", ".join(f"{k} {v:.4g}" for k, v in cal.items())
                         + "; the paper's are " + ", ".join(f"{k} {v:g}" for k, v in MU_PREP.items()) + ")")
     p.add_argument("--p0", type=float, default=None, metavar="KPA",
                    help=f"{_doc(Table1, 'p0')} in kPa (default: {TABLE1.p0 / 1e3:g})")
@@ -90,16 +93,17 @@ def _common(p):
                    help=f"reading of the rolling limit M_max = L_r F_n: {readings} (default: %(default)s)")
     from .paramspec import default
     from .protocols.preparation import BOUNDARIES
-    p.add_argument("--boundary", default=default(PreparationConfig, "boundary"), choices=BOUNDARIES,
-                   help=f"{_doc(PreparationConfig, 'boundary')} (default: %(default)s)")
+    p.add_argument("--boundary", default=DEFAULT_BOUNDARY, choices=BOUNDARIES,
+                   help=f"{_doc(PreparationConfig, 'boundary')} (default: %(default)s, the model-form "
+                        "study's closest row)")
     p.add_argument("--wall-friction", type=float, default=None, metavar="MU",
                    help=f"{_doc(PreparationConfig, 'wall_friction')} (default: "
                         f"{default(PreparationConfig, 'wall_friction'):g})")
     from .presets import DEFAULT_MU_PREP_SOURCE, MU_PREP_SOURCES
     p.add_argument("--mu-prep-source", default=DEFAULT_MU_PREP_SOURCE, choices=MU_PREP_SOURCES,
-                   help="where mu_prep comes from: calibrated (liqdem.presets.MU_PREP_CALIBRATED, with the "
-                        "cloud at the calibration's solid fraction) or paper (the paper's 0.12 / 0.18 / 0.20 "
-                        "with the default cloud) (default: %(default)s)")
+                   help="where mu_prep comes from: calibrated (the calibration record of the boundary and "
+                        "lever arm, liqdem.presets.CALIBRATIONS, with its cloud) or paper (the paper's "
+                        "0.12 / 0.18 / 0.20 with the default cloud) (default: %(default)s)")
     p.add_argument("--initial-solid-fraction", type=float, default=None, metavar="PHI",
                    help=f"{_doc(PreparationConfig, 'initial_solid_fraction')} in "
                         f"{_allowed(PreparationConfig, 'initial_solid_fraction')} (default: that of the "

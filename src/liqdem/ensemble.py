@@ -232,15 +232,50 @@ def _seed_coord(seeds) -> tuple:
     return ("seed", np.asarray(seeds), {"units": "1", "long_name": "seed of the random cloud"})
 
 
+CONFIG_ATTRS = ("boundary", "lever_arm", "mu_prep", "initial_solid_fraction")
+"""The preparation settings a compact file records (``config_<name>`` attributes, JSON): the values its
+runs used, so the book can tell a file made with another configuration than today's default."""
+
+
 def _provenance(files: dict) -> dict:
-    """Which runs a compact file was made from: code version and configuration digest per run."""
-    commits, walls = set(), 0.0
+    """Which runs a compact file was made from: code versions, compute time, and the configuration
+    (boundary, lever arm, μ_prep per sample, cloud) the runs used."""
+    commits, walls, used = set(), 0.0, {k: set() for k in CONFIG_ATTRS}
+    mu = {}
     for f in files.values():
         with xr.open_dataset(f) as h:
             commits.add(str(h.attrs.get("git_commit", "unknown")))
             walls += float(h.attrs.get("test_wall_s", 0.0)) + float(h.attrs.get("preparation_wall_s", 0.0))
+            cfg = json.loads(h.attrs["config"])
+            prep = cfg["preparation"]
+            used["boundary"].add(prep.get("boundary", "periodic"))
+            used["lever_arm"].add(cfg["material"]["rolling"]["lever_arm"])
+            used["initial_solid_fraction"].add(prep["initial_solid_fraction"])
+            sample = "UC1" if cfg["test_id"] == "UC1-cyclic" else cfg["test_id"]
+            mu.setdefault(sample, set()).add(prep["mu_prep"])
+    conf = {f"config_{k}": json.dumps(sorted(v)) for k, v in used.items() if k != "mu_prep"}
+    conf["config_mu_prep"] = json.dumps({s: sorted(v) for s, v in sorted(mu.items())})
     return {"kind": "ensemble", "Conventions": "CF-1.8", "runs": len(files), "source_commits": ", ".join(sorted(commits)),
-            "compute_s": walls, "note": "compact file for the book, built by liqdem.ensemble.build", **provenance()}
+            "compute_s": walls, "note": "compact file for the book, built by liqdem.ensemble.build", **conf,
+            **provenance()}
+
+
+def default_mismatch(ds: xr.Dataset) -> str | None:
+    """Why the runs of a compact file are not today's default configuration (boundary, lever arm,
+    calibrated μ_prep and cloud of :mod:`liqdem.presets`), or None if they are."""
+    from . import presets
+    if "config_boundary" not in ds.attrs:
+        return "it was made before the files recorded their configuration (an earlier default)"
+    rec = presets.CALIBRATIONS.get((presets.DEFAULT_BOUNDARY, presets.ROLLING_LEVER_ARM))
+    want = {"boundary": [presets.DEFAULT_BOUNDARY], "lever_arm": [presets.ROLLING_LEVER_ARM],
+            "initial_solid_fraction": [rec["row"]["initial_solid_fraction"]] if rec else None}
+    why = [f"{k} {json.loads(ds.attrs[f'config_{k}'])} (default {v})" for k, v in want.items()
+           if v is not None and json.loads(ds.attrs[f"config_{k}"]) != v]
+    if rec is not None:
+        table = presets.calibrated_mu_prep(rec)
+        got = json.loads(ds.attrs["config_mu_prep"])
+        why += [f"μ_prep of {s} {v} (default {table.get(s)})" for s, v in got.items() if v != [table.get(s)]]
+    return "; ".join(why) or None
 
 
 def build(campaigns_dir, paper_dir, out_dir) -> dict[str, Path]:

@@ -125,19 +125,6 @@ def short_commit(c: str) -> str:
     return c[:10] + ("-dirty" if c.endswith("-dirty") else "") if len(c) >= 10 else c
 
 
-def calibration_rows(doc: dict):
-    """Rows (lever arm, sample, μ_prep, e, target e, response, expected, match, score) of a calibration
-    file written by :mod:`liqdem.calibration`; raises KeyError/TypeError on another layout."""
-    rows = []
-    for arm, r in doc["lever_arms"].items():
-        for sid, smp in r["samples"].items():
-            t = r.get("tests", {}).get(sid, {})
-            rows.append([arm, sid, f"{smp['mu_prep']:.4f}", f"{smp['e']:.4f}", f"{smp['target_e']:.3f}",
-                         t.get("classification", "–"), t.get("expected", "–"),
-                         {True: "✔", False: "✘"}.get(t.get("matches"), "–"), r.get("score", "–")])
-    return rows
-
-
 def fmt_value(v) -> str:
     if isinstance(v, int) and not isinstance(v, bool):
         return f"{v:d}"

@@ -109,6 +109,8 @@ def limit_status(sim, c) -> np.ndarray:
     if cp.jn > 0.0:
         ri, rj = sim.radius[c["i"]], sim.radius[c["j"]]
         mode = cp.lever_mode
+        if mode not in (LEVER_LENGTH, LEVER_RADIUS, LEVER_CONTACT_RADIUS, LEVER_OVERLAP):
+            raise ValueError(f"contact_params.lever_mode = {mode}: not a lever-arm code of kernels.contact_law")
         if mode == LEVER_LENGTH:
             lever = cp.lever_len
         else:
@@ -118,7 +120,6 @@ def limit_status(sim, c) -> np.ndarray:
             else:
                 delta = np.clip(ri + rj - np.linalg.norm(c["branch"], axis=1), 0.0, None)
                 lever = cp.mu_r * (np.sqrt(rstar * delta) if mode == LEVER_CONTACT_RADIUS else delta)
-                assert mode in (LEVER_CONTACT_RADIUS, LEVER_OVERLAP), mode
         roll = np.linalg.norm(c["mr"], axis=1) >= k * lever * fn
         status |= (roll.astype(np.int8) << 1)
     return status
@@ -136,8 +137,10 @@ def stress_tensor(sim, c=None) -> np.ndarray:
 
 
 INTERIOR_MARGIN_D50 = 2.0
-"""Inset of the interior measurement region from each wall, in mass-median diameters d50."""
-
+"""Inset of the interior measurement region from each wall, in mass-median diameters d50.  The region
+means something only in a box many grains wide: at ci scale (1000 particles) it is about 6 d50 wide,
+at quick 11, at the paper's size 17; in a box of a few hundred particles it is under 2 d50 wide and
+its void ratio is noise."""
 
 def wall_stresses(sim) -> np.ndarray:
     """(3, 2) normal stress (Pa) on the low and the high wall of each axis: F_w/A_k."""

@@ -45,11 +45,10 @@ class Table1(Declared):
 TABLE1 = Table1()
 
 ROLLING_LEVER_ARM = "contact_radius"
-"""Reading of μ_r = 12 (``book/model.md``): L_r = μ_r·a with a the Hertz contact radius.  Kept after the
-calibration (``src/liqdem/data/calibration_ci.json``): on samples calibrated to the paper's void
-ratios, ``contact_radius`` and ``radius`` both give UC1 dilating and UC3 flowing, ``length`` makes UC1
-contractive (quasi-steady state); no reading gives UC2's quasi-steady state (all flow at e ≈ 0.78).
-The tie is kept at the reading whose limit shrinks with the contact force.  See the model chapter."""
+"""Reading of μ_r = 12 (``book/model.md``): L_r = μ_r·a with a the Hertz contact radius.  Chosen by the
+model-form study (model chapter): with the paper's μ_prep it gives the loosest samples of the three
+readings tried (``overlap`` L_r = 12δ and ``length`` L_r = 12 µm give weaker rolling resistance and
+denser samples), so it comes closest to the paper's void ratios, in a periodic cell and between walls."""
 
 ROLLING_LENGTH = 12e-6
 """L_r (m) of the ``length`` reading: μ_r = 12 read as a fixed lever arm of 12 µm."""

@@ -6,7 +6,9 @@ Two sets of preparations (samples only, no shearing), each a list of :class:`Job
   compression rate halved), periodic and walled, at ``quick`` scale: a quasi-static preparation
   gives the same void ratio at both (the issue's bound: |Δe| < 0.005);
 * **paper_walls** – the walled samples at the paper's size (13 528 particles), where their global
-  void ratio can be set beside the paper's (the wall zone's share of the volume depends on the size).
+  void ratio can be set beside the paper's (the wall zone's share of the volume depends on the size);
+* **paper_default** – the samples of the default configuration (``presets.case`` with no options:
+  the calibrated μ_prep of the default row) at the paper's size, the check of that calibration.
 
 Every job writes its sample file into ``--work`` (reused when rerun with the same configuration,
 so an interrupted run resumes), and the table of all jobs is written to ``--out`` as a compact
@@ -48,22 +50,32 @@ class Job:
 
 
 def default_jobs(lever_arm: str = "contact_radius", rate_seeds=(1,), paper_seeds=(1, 2, 3),
-                 rate_samples=("UC1", "UC3"), wall_rate_factors=()) -> list[Job]:
+                 rate_samples=("UC1", "UC3"), wall_rate_factors=(), default_seeds=()) -> list[Job]:
     """The rate check (``rate_samples`` × periodic/walls × ``rate_seeds`` × :data:`RATE_FACTORS`, quick;
-    walls also at ``wall_rate_factors``) and the paper-scale walled samples (UC1–UC3 × ``paper_seeds``)."""
+    walls also at ``wall_rate_factors``), the paper-scale walled samples (UC1–UC3 × ``paper_seeds``)
+    and the default configuration's samples at the paper's size (UC1–UC3 × ``default_seeds``)."""
+    from .presets import DEFAULT_BOUNDARY, ROLLING_LEVER_ARM
     jobs = [Job("rate", s, b, seed, "quick", lever_arm, f)
             for s in rate_samples for b in ("periodic", "walls") for seed in rate_seeds
             for f in RATE_FACTORS + (tuple(wall_rate_factors) if b == "walls" else ())]
     jobs += [Job("paper_walls", s, "walls", seed, "paper", lever_arm, 1.0)
              for s in ("UC1", "UC2", "UC3") for seed in paper_seeds]
+    jobs += [Job("paper_default", s, DEFAULT_BOUNDARY, seed, "paper", ROLLING_LEVER_ARM, 1.0)
+             for s in ("UC1", "UC2", "UC3") for seed in default_seeds]
     return jobs
 
 
 def case_of(job: Job):
-    """The :class:`~liqdem.presets.Case` of a job: the paper's μ_prep, the study's cloud (0.45)."""
+    """The :class:`~liqdem.presets.Case` of a job: the paper's μ_prep and the study's cloud, or for the
+    ``paper_default`` group the calibrated preparation of the boundary and lever arm."""
     from . import presets
-    c = presets.case(job.sample, job.scale, job.seed, mu_prep_source="paper", initial_solid_fraction=0.45,
-                     boundary=job.boundary, lever_arm=job.lever_arm)
+    if job.group == "paper_default":
+        c = presets.case(job.sample, job.scale, job.seed, mu_prep_source="calibrated",
+                         boundary=job.boundary, lever_arm=job.lever_arm)
+    else:
+        c = presets.case(job.sample, job.scale, job.seed, mu_prep_source="paper",
+                         initial_solid_fraction=presets.STUDY_CLOUD, boundary=job.boundary,
+                         lever_arm=job.lever_arm)
     prep = c.preparation.replace(inertial_number=c.preparation.inertial_number * job.rate_factor)
     if job.rate_factor < 0.5:  # slower still: the stage limit grows with 1/rate (400 000 steps were too few
         # for a walled quick sample at I/4; at I/2 it used 246 000)
@@ -83,7 +95,8 @@ def run_job(job: Job, work: str) -> dict:
     m = sim.measure()
     stages = json.loads(attrs["preparation_stages"])
     steps = {s["name"]: s["steps"] for s in stages}
-    return {**asdict(job), "inertial_number": c.preparation.inertial_number, "n_particles": int(sim.radius.size),
+    return {**asdict(job), "inertial_number": c.preparation.inertial_number, "mu_prep": c.preparation.mu_prep,
+            "n_particles": int(sim.radius.size),
             "void_ratio": float(m.void_ratio),
             "void_ratio_interior": float(getattr(m, "void_ratio_interior", float("nan"))),
             "steps_compression_low": steps.get("compression_low", -1),
@@ -96,6 +109,7 @@ def run_job(job: Job, work: str) -> dict:
 VARIABLES = {  # name: (units, long_name)
     "inertial_number": ("1", "inertial number of the compressions at their target stress"),
     "rate_factor": ("1", "inertial number as a factor of the protocol's"),
+    "mu_prep": ("1", "friction of the compression to 20 kPa"),
     "seed": ("1", "seed of the random cloud"),
     "n_particles": ("1", "number of particles"),
     "void_ratio": ("1", "void ratio at 100 kPa (between the walls, or of the periodic cell)"),
@@ -123,6 +137,40 @@ def table(rows: list[dict]):
                      "compute_s": float(sum(r["preparation_wall_s"] for r in rows)),
                      "note": "compact file for the book, built by liqdem.preparation_checks"})
     return ds
+
+
+RATE_BOUND = 0.005
+"""The rate check's bound on |Δe| when the compression rate halves (issue 11, item 3)."""
+
+
+def rate_pairs(ds) -> list[dict]:
+    """The rate check of a table from :func:`table`, one dict per sample, boundary, seed and lever arm
+    prepared at both I and I/2 (sorted by that key): ``e`` and ``e_interior`` (1) and ``steps_low``
+    (steps of the compression to 20 kPa) per rate factor, ``inertial_number`` at factor 1,
+    ``de`` = e(I/2) − e(I) and ``de_interior`` likewise (NaN for periodic samples)."""
+    import numpy as np
+    keyed: dict = {}
+    for k in np.nonzero(ds["group"].values == "rate")[0]:
+        key = (str(ds["sample"].values[k]), str(ds["boundary"].values[k]), int(ds["seed"].values[k]),
+               str(ds["lever_arm"].values[k]))
+        keyed.setdefault(key, {})[float(ds["rate_factor"].values[k])] = int(k)
+    out = []
+    for key, by in sorted(keyed.items()):
+        if not {1.0, 0.5} <= set(by):
+            continue
+        val = lambda v: {f: float(ds[v].values[k]) for f, k in sorted(by.items(), reverse=True)}  # noqa: E731
+        e, ei = val("void_ratio"), val("void_ratio_interior")
+        out.append({"sample": key[0], "boundary": key[1], "seed": key[2], "lever_arm": key[3],
+                    "inertial_number": float(ds["inertial_number"].values[by[1.0]]),
+                    "e": e, "e_interior": ei, "steps_low": {f: int(x) for f, x in val("steps_compression_low").items()},
+                    "de": e[0.5] - e[1.0], "de_interior": ei[0.5] - ei[1.0]})
+    return out
+
+
+def worst_rate_change(pairs: list[dict], boundary: str, interior: bool = False) -> float:
+    """Largest |Δe| (or interior |Δe|) of the ``boundary``'s pairs from :func:`rate_pairs`; NaN if none."""
+    v = [abs(p["de_interior" if interior else "de"]) for p in pairs if p["boundary"] == boundary]
+    return max(v) if v else float("nan")
 
 
 def run(jobs: list[Job], work: Path, out: Path, workers: int = 2, quiet: bool = False) -> Path:
@@ -159,13 +207,17 @@ def main(argv=None) -> int:  # pragma: no cover - used by `make beyond`
     ap.add_argument("--rate-seeds", default="1", help="seeds of the rate check, comma separated (default: 1)")
     ap.add_argument("--paper-seeds", default="1,2,3",
                     help="seeds of the paper-scale walled samples, comma separated (default: 1,2,3)")
+    ap.add_argument("--default-seeds", default="",
+                    help="seeds of the default configuration's samples at the paper's size, comma separated "
+                         "(default: none)")
     ap.add_argument("--wall-rate-factors", default="",
                     help="further rate factors of the walled rate check, comma separated, e.g. 0.25 (default: none)")
     ap.add_argument("--quiet", action="store_true", help="no progress bar")
     a = ap.parse_args(argv)
     seeds = lambda s: tuple(int(x) for x in s.split(",") if x)  # noqa: E731
     jobs = default_jobs(a.lever_arm, seeds(a.rate_seeds), seeds(a.paper_seeds),
-                        wall_rate_factors=tuple(float(x) for x in a.wall_rate_factors.split(",") if x))
+                        wall_rate_factors=tuple(float(x) for x in a.wall_rate_factors.split(",") if x),
+                        default_seeds=seeds(a.default_seeds))
     print(run(jobs, Path(a.work), Path(a.out), a.workers, a.quiet))
     return 0
 

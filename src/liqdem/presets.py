@@ -34,42 +34,45 @@ MU_PREP_SOURCES = ("calibrated", "paper")
 DEFAULT_MU_PREP_SOURCE = "calibrated"
 """The μ_prep source of :func:`case` (and of the CLI) when none is given."""
 
+DEFAULT_BOUNDARY = "walls"
+"""Specimen boundary of :func:`case` (and of the CLI) when none is given: the row of the model-form
+study closest to the paper's void ratios (``book/model.md``, *The model-form study*), six frictionless
+servo-controlled walls as PFC builds its sample container."""
+
+STUDY_CLOUD = 0.45
+"""Solid fraction (1) of the initial cloud in the model-form study and its calibration (the paper does
+not give it; the default ``PreparationConfig.initial_solid_fraction`` is the same value)."""
+
 DATA_DIR = Path(__file__).resolve().parent / "data"
-"""Package data: the calibration records (``calibration_<scale>.json``)."""
+"""Package data: the calibration records (``calibration_<scale>_<boundary>_<lever_arm>.json``)."""
 
 
-def calibration_file(scale: str = "ci") -> Path:
-    """The calibration record of ``scale``, written by :mod:`liqdem.calibration` and read here."""
-    return DATA_DIR / f"calibration_{scale}.json"
+def calibration_file(boundary: str, lever_arm: str, scale: str = "quick") -> Path:
+    """The record :mod:`liqdem.seed_calibration` writes for a study row, and this module reads."""
+    return DATA_DIR / f"calibration_{scale}_{boundary}_{lever_arm}.json"
 
 
-def calibrated_mu_prep(record: dict) -> dict[str, dict[str, float]]:
-    """μ_prep (1) per lever-arm reading and sample of a calibration record, for the samples that
-    landed within the record's tolerance of the target void ratio (lever arms in :data:`LEVER_ARMS` order)."""
-    arms = record["lever_arms"]
-    return {arm: {s: r["mu_prep"] for s, r in arms[arm]["samples"].items() if r["within_tol"]}
-            for arm in LEVER_ARMS if arm in arms}
+def load_calibrations(directory: Path | None = None) -> dict[tuple[str, str], dict]:
+    """Every calibration record in ``directory`` (default :data:`DATA_DIR`), by (boundary, lever arm)."""
+    out = {}
+    for f in sorted(Path(directory or DATA_DIR).glob("calibration_*_*_*.json")):
+        rec = json.loads(f.read_text())
+        out[(rec["row"]["boundary"], rec["row"]["lever_arm"])] = rec
+    return out
 
 
-CALIBRATION = json.loads(calibration_file("ci").read_text())
-"""The calibration record of the ``ci`` scale (see :data:`MU_PREP_CALIBRATED`)."""
+def calibrated_mu_prep(record: dict) -> dict[str, float]:
+    """μ_prep (1) per sample of a calibration record, for the samples whose seed-mean void ratio
+    landed within the record's tolerance of its target."""
+    return {s: r["mu_prep"] for s, r in record["samples"].items() if r["within_tol"]}
 
-CLOUD_SOLID_FRACTION_CALIBRATED = CALIBRATION["initial_solid_fraction"]
-"""Solid fraction of the initial cloud (1) used with :data:`MU_PREP_CALIBRATED` (the paper does not
-give it; 0.30, from the calibration record).  With the default cloud (0.55) no μ_prep ≤ 0.32 gives
-e above ≈ 0.753 at 100 kPa, so the paper's 0.783 and 0.792 are out of reach; a dilute cloud (0.30)
-widens the range to e ≈ 0.69–0.87."""
 
-MU_PREP_CALIBRATED = calibrated_mu_prep(CALIBRATION)
-"""μ_prep (1) per lever-arm reading and sample that lands within ±0.005 of the paper's void ratio at
-100 kPa, with the cloud at :data:`CLOUD_SOLID_FRACTION_CALIBRATED`, at the ``ci`` scale (N = 1000,
-seed 1; the values are exact so the samples are reproduced bit for bit).  Read from
-``src/liqdem/data/calibration_ci.json`` (:func:`calibration_file`), made by :mod:`liqdem.calibration`
-with ``python -m liqdem.calibration --scale ci --lever-arms contact_radius`` and then
-``python -m liqdem.calibration --scale ci --lever-arms radius,length`` (each reading starts its search
-from the previous one's result).  At N = 1000 the void ratio scatters by about ±0.01 for μ_prep
-changes of 0.01, so UC2 and UC3 (≈ 0.19–0.21) are not resolved from each other; UC1 is ≈ 0.14–0.17.
-Only the preparation is calibrated; the shear parameters are Table 1's."""
+CALIBRATIONS = load_calibrations()
+"""The calibration records of the package, by (boundary, lever arm): μ_prep per sample, calibrated on
+a seed ensemble at quick scale with the study's cloud (:data:`STUDY_CLOUD`), by
+``python -m liqdem.seed_calibration`` (its ``command`` field).  The values are exact floats, so the
+calibrated samples are reproduced bit for bit; they are used at every scale.  Only the preparation
+is calibrated; the shear parameters are Table 1's."""
 
 
 def sample_of(test_id: str) -> str:
@@ -115,16 +118,17 @@ def case(test_id: str, scale: str = "quick", seed: int = 1, *, p0: float | None 
          q_amp: float | None = None, max_cycles: int | None = None, axial_strain_max: float | None = None,
          mu_prep: float | None = None, lever_arm: str = ROLLING_LEVER_ARM,
          n_particles: int | None = None, mu_prep_source: str = DEFAULT_MU_PREP_SOURCE,
-         initial_solid_fraction: float | None = None, boundary: str = "periodic",
+         initial_solid_fraction: float | None = None, boundary: str = DEFAULT_BOUNDARY,
          wall_friction: float | None = None, cyclic_inertial_number: float | None = None,
          dt_fraction: float | None = None) -> Case:
     """The configuration of one test with the user's overrides (SI units: p0 and q_amp in Pa).
 
-    ``mu_prep_source`` picks the preparation: ``"calibrated"`` – :data:`MU_PREP_CALIBRATED` for the
-    lever arm with the cloud at :data:`CLOUD_SOLID_FRACTION_CALIBRATED`; ``"paper"`` – the paper's
-    :data:`MU_PREP` with the default cloud (``PreparationConfig.initial_solid_fraction``).  An explicit
-    ``mu_prep`` or ``initial_solid_fraction`` overrides either.  ``boundary`` ("periodic" or "walls")
-    and ``wall_friction`` are those of :class:`~liqdem.protocols.preparation.PreparationConfig`;
+    ``mu_prep_source`` picks the preparation: ``"calibrated"`` – the μ_prep of the calibration record
+    of (``boundary``, ``lever_arm``) (:data:`CALIBRATIONS`) with its cloud; ``"paper"`` – the paper's
+    :data:`MU_PREP` with the default cloud (``PreparationConfig.initial_solid_fraction``, the study's).
+    An explicit ``mu_prep`` or ``initial_solid_fraction`` overrides either.  ``boundary`` ("periodic"
+    or "walls", default :data:`DEFAULT_BOUNDARY`) and ``wall_friction`` are those of
+    :class:`~liqdem.protocols.preparation.PreparationConfig`;
     ``cyclic_inertial_number`` replaces UC1-cyclic's cap on the inertial number (for the rate check);
     ``dt_fraction`` the time step's fraction of the stable step (for the time-step convergence check).
     """
@@ -138,14 +142,17 @@ def case(test_id: str, scale: str = "quick", seed: int = 1, *, p0: float | None 
         raise ParameterError(f"mu_prep_source = {mu_prep_source!r} is not one of {', '.join(MU_PREP_SOURCES)}")
     sid = sample_of(test_id)
     prep = PreparationConfig(n_particles=n_particles or SCALES[scale], mu_prep=MU_PREP[sid], servo_gain=50.0)
-    if mu_prep_source == "calibrated" and mu_prep is None:
-        table = MU_PREP_CALIBRATED.get(lever_arm, {})
-        if table.get(sid) is None:
-            raise ParameterError(f"no calibrated mu_prep for lever_arm={lever_arm!r}, sample {sid}; "
-                                 "pass mu_prep=... or mu_prep_source='paper'")
-        prep = prep.replace(mu_prep=table[sid], initial_solid_fraction=CLOUD_SOLID_FRACTION_CALIBRATED)
-    elif mu_prep_source == "calibrated":
-        prep = prep.replace(mu_prep=mu_prep, initial_solid_fraction=CLOUD_SOLID_FRACTION_CALIBRATED)
+    if mu_prep_source == "calibrated":
+        rec = CALIBRATIONS.get((boundary, lever_arm))
+        table = calibrated_mu_prep(rec) if rec is not None else {}
+        if mu_prep is None and sid not in table:
+            rows = ", ".join(f"{b}/{a}" for b, a in CALIBRATIONS) or "none"
+            raise ParameterError(f"no calibrated mu_prep for boundary={boundary!r}, lever_arm={lever_arm!r}, "
+                                 f"sample {sid} (calibrated rows: {rows}); pass mu_prep=... or "
+                                 "mu_prep_source='paper'")
+        prep = prep.replace(mu_prep=table[sid] if mu_prep is None else mu_prep)
+        if rec is not None:
+            prep = prep.replace(initial_solid_fraction=rec["row"]["initial_solid_fraction"])
     elif mu_prep is not None:
         prep = prep.replace(mu_prep=mu_prep)
     if initial_solid_fraction is not None:

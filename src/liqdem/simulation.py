@@ -145,7 +145,11 @@ class Simulation:
     def d50(self) -> float:
         """Mass-median diameter of the particles (m): half the solid mass is in smaller spheres
         (Table 1's d50; used in the inertial number and the interior region's inset)."""
-        return mass_median_diameter(2.0 * self.particles.radius)
+        r = self.particles.radius
+        cached = getattr(self, "_d50_cache", None)      # (radii it was computed for, d50): the radii
+        if cached is None or not np.array_equal(cached[0], r):   # change in place during expansion
+            cached = self._d50_cache = (r.copy(), mass_median_diameter(2.0 * r))
+        return cached[1]
 
     # ------------------------------------------------------------------ parameters
     @property

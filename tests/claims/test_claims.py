@@ -4,10 +4,12 @@ Each asserts that :mod:`liqdem.claims`, with the criteria and tolerances stated 
 claim reproduced; the claims are those of its registry (``claims.ids()``).  A claim that does not
 reproduce at this scale is marked ``xfail`` (not strict) in ``XFAIL_CI``, keyed by claim id, with
 our numbers; the criteria are never loosened to make a test pass.  The numbers in the reasons are
-from the ci data of 2026-12-17 on an AVX2 machine (calibrated preparation, compressions at I = 1e-3,
-lever arm μ_r·a: void ratios 0.759 / 0.777 / 0.791 against the paper's 0.745 / 0.783 / 0.792; the
-results are chaotic, so another CPU's rounding gives another, equally valid draw); an xfail that
-passes shows as XPASS.  The book's status chapter shows the same table for the book's data.
+from the ci data of 2026-12-17 (second session) on an AVX2 machine, in the default configuration
+(six walls, lever arm μ_r·a, μ_prep calibrated on seeds 1–3 at quick scale: 0.1561 / 0.2300 /
+0.2545): at N = 1000 the box is about ten grains wide, so its global void ratios (0.846 / 0.903 /
+0.909) lie far above the paper's 0.745 / 0.783 / 0.792, which the calibration aims at at the paper's
+size.  The results are chaotic, so another CPU's rounding gives another, equally valid draw; an
+xfail that passes shows as XPASS.  The book's status chapter shows the same table for the book's data.
 """
 
 import pytest
@@ -18,22 +20,19 @@ pytestmark = pytest.mark.claims
 
 XFAIL_CI = {  # claim id -> why it is expected not to hold at ci scale (the only list of expected failures)
     "UC2-quasi-steady-state":
-        "ci (N = 1000, e = 0.777 with the calibrated preparation): UC2 flows like UC3 - after its peak q "
-        "falls by 71.5 kPa to p' = 1.0 kPa at gamma = 9.6 % with no quasi-steady state; our flow/no-flow "
-        "boundary lies below the paper's (between 0.783 and 0.792), see the model chapter's study",
+        "ci (N = 1000, walls, global e = 0.903): UC2 flows like UC3 - after its peak (62.5 kPa) q falls by "
+        "58.5 kPa to p' = 1.0 kPa at gamma = 4.6 % with no quasi-steady state; at quick scale see the "
+        "robustness campaign (Beyond the paper) for how often it appears",
     "UC2-force-trends":
-        "ci: before the p' minimum the mean falls (-2.28 mN) and the COV rises (+0.12) as in the paper, but "
+        "ci: before the p' minimum the mean falls (-3.16 mN) and the COV rises (+0.34) as in the paper, but "
         "UC2 liquefies, so there is no 'after the quasi-steady state' branch",
-    "UC1-force-trends":
-        "ci: the mean falls to its minimum at gamma = 11.3 % then rises (+1.44 mN) as in the paper, but the "
-        "COV does not keep rising: -0.026 last vs first third (noise 0.004)",
     "UC1-cyclic-first-loading":
-        "ci: on the first loading fn_mean matches UC1 within 1.0 % but fn_cov differs by up to 5.1 % "
-        "(tolerance 5 %)",
+        "ci: on the first loading fn_mean matches UC1 within 0.7 % and fn_cov within 3.4 % (tolerance 5 %); "
+        "held in the 2026-12-17 data, but at N = 1000 the COV differs between draws by about that much",
     "loose-liquefies-dense-does-not":
-        "ci: UC3 liquefies and UC1 does not, but at N = 1000 the preparation's scatter (about +-0.01) "
-        "exceeds the 0.009 between the paper's medium and loose targets, so UC2 and UC3 can swap (in the "
-        "2026-12-17 data they do not: 0.759 / 0.777 / 0.791, and the claim holds)",
+        "ci: UC3 liquefies and UC1 does not (p'_min 81.7 % of p'0), but at N = 1000 the preparation's scatter "
+        "exceeds the 0.006 between the medium and loose samples' void ratios (0.903 / 0.909), so UC2 and UC3 "
+        "can swap in another draw (in the 2026-12-17 data they do not, and the claim holds)",
 }
 
 

@@ -56,11 +56,14 @@ def _trace_errors(histories: Mapping[str, xr.Dataset], samples: Mapping[str, xr.
     """Relative errors of Σ(f_n ℓ − F_s·d) = 3p'V and of Σ f_n ℓ = 3p'V at every snapshot with p' > 0.
 
     V = (1 + e)·V_s from the record's void ratio and the sample's radii (UC1-cyclic uses UC1's sample).
+    Periodic cells only: in a walled box the ball–wall contacts carry part of the virial, and the
+    snapshots hold the ball–ball contacts alone (the identity with the wall contacts is a physics test,
+    ``tests/physics/test_walls.py``).
     """
     exact, normal = [], []
     for k, ds in histories.items():
         s = samples.get("UC1" if k == "UC1-cyclic" else k)
-        if s is None or "snapshot_record" not in ds:
+        if s is None or "snapshot_record" not in ds or ds.attrs.get("boundary", "periodic") == "walls":
             continue
         vs = float(np.sum(4.0 / 3.0 * np.pi * s["radius"].values ** 3))
         off = np.append(ds["snapshot_offset"].values, ds.sizes["snapshot_contact"])
@@ -86,6 +89,7 @@ def _fn_tracks(hist, samples=None) -> dict:
     f = {"pearson_r": rs, "records": n_rec, "_identity": None,
          "_correlated": all(np.isfinite(r) and r >= CORRELATION_MIN for r in rs.values())}
     exact, normal = _trace_errors(hist, samples) if samples else ([], [])
+    f["walled_tests"] = sorted(k for k, ds in hist.items() if ds.attrs.get("boundary", "periodic") == "walls")
     if exact:
         f.update({"_identity": max(exact) <= IDENTITY_RTOL and max(normal) <= NORMAL_PART_RTOL,
                   "identity_snapshots": len(exact), "identity_max_rel_err": float(max(exact)),
@@ -99,6 +103,9 @@ def _fn_tracks_text(f: dict) -> str:
         res += (f"; at {f['identity_snapshots']} snapshots Σ(f_n ℓ − F_s·d) = 3p'V holds to "
                 f"{f['identity_max_rel_err']:.1e} (tolerance {IDENTITY_RTOL:g}) and Σ f_n ℓ = 3p'V to "
                 f"{f['normal_part_max_rel_err']:.1e} (tolerance {NORMAL_PART_RTOL:g})")
+    if f.get("walled_tests"):
+        res += ("; the Σ f_n ℓ = 3p'V identity is not checked on the walled files (" + ", ".join(f["walled_tests"])
+                + "): their snapshots hold no ball–wall contacts")
     return res
 
 
@@ -107,7 +114,7 @@ FN_TRACKS = FunctionClaim(
     statement="Cross-check (physics): the mean normal force follows p'/Z, since ⟨f_n ℓ⟩ = 3p'V/N_c.",
     criterion=f"Pearson r ≥ {CORRELATION_MIN:g} between fn_mean and p'/Z in every test; with the sample files, at "
               f"every snapshot Σ(f_n ℓ − F_s·d) = 3p'V to {IDENTITY_RTOL:g} and Σ f_n ℓ = 3p'V to {NORMAL_PART_RTOL:g} "
-              "(relative).",
+              "(relative; periodic files only, a walled file's snapshots hold no ball–wall contacts).",
     detect=_fn_tracks, text=_fn_tracks_text,
     verdict=lambda f: outcome_of([f["_correlated"]] + ([f["_identity"]] if f["_identity"] is not None else [])))
 

@@ -60,10 +60,10 @@ class PreparationConfig(Declared):
     d_min: float = param(TABLE1.d_min, "m", gt=0.0, doc="Smallest diameter.")
     d50: float = param(TABLE1.d50, "m", gt=0.0, doc="Mass-median diameter.")
     d_max: float = param(TABLE1.d_max, "m", gt=0.0, doc="Largest diameter.")
-    initial_solid_fraction: float = param(0.55, "1", gt=0.0, le=0.62,
+    initial_solid_fraction: float = param(0.45, "1", gt=0.0, le=0.62,
                                           doc="Solid fraction of the cloud at full radii (in a wall box: of "
                                               "its interior, the box being one largest radius wider on "
-                                              "each side).")
+                                              "each side); not in the paper, the model-form study's value.")
     shrink: float = param(0.6, "1", gt=0.0, le=1.0, doc="Radii of the cloud as a fraction of the assigned radii.")
     expansion_stages: int = param(20, "1", ge=1, integer=True, doc="Number of equal radius factors from shrink to 1.")
     expansion_steps: int = param(200, "steps", ge=1, integer=True, doc="Steps run after each radius factor.")

@@ -1,0 +1,91 @@
+"""liqdem.seed_calibration: the seed-mean secant, the size offsets of the walled row, the record."""
+
+import json
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from liqdem import figures, seed_calibration as sc, study
+
+BEYOND = figures.repo_root() / "book" / "data" / "beyond"
+
+
+def _fake_evaluate(calls):
+    """e(μ, seed) = 0.60 + 0.6 μ − 0.4 μ² + a seed's offset: smooth in μ, scattered across seeds."""
+    def evaluate(row, jobs, samples_dir, workers=2):
+        calls.append(dict(jobs))
+        out = []
+        for mu in jobs:
+            e = np.array([0.60 + 0.6 * mu - 0.4 * mu ** 2 + 0.003 * (k - 2) for k in row.seeds])
+            out.append({"mu_prep": float(mu), "e": float(e.mean()), "e_std": float(e.std(ddof=1)),
+                        "e_seeds": list(e), "e_interior": None, "seeds": list(row.seeds), "converged": True,
+                        "wall_s": 1.0, "files": []})
+        return out
+    return evaluate
+
+
+def test_the_secant_meets_each_target_on_the_seed_mean_in_lock_step(monkeypatch):
+    calls = []
+    monkeypatch.setattr(sc, "evaluate", _fake_evaluate(calls))
+    row = sc.Row("walls", "contact_radius", "quick", (1, 2, 3))
+    targets = {"UC1": 0.70, "UC2": 0.72, "UC3": 0.90}                # UC3 out of reach for μ ≤ 0.32
+    rec = sc.calibrate(row, targets, "unused", tol=0.002, log=lambda *_: None)
+    s = rec["samples"]
+    for k in ("UC1", "UC2"):
+        mu = s[k]["mu_prep"]
+        assert s[k]["within_tol"] and abs(0.60 + 0.6 * mu - 0.4 * mu ** 2 - targets[k]) <= 0.002
+        assert len(s[k]["e_seeds"]) == 3 and np.isclose(np.mean(s[k]["e_seeds"]), s[k]["e"])
+    assert not s["UC3"]["within_tol"] and s["UC3"]["mu_prep"] == pytest.approx(0.32)
+    assert calls[0] == {0.12: "UC1", 0.18: "UC2", 0.20: "UC3"}    # the paper's μ_prep first
+    mus = [p["mu_prep"] for p in rec["evaluations"]]
+    assert len(mus) == len(set(mus)) == sum(len(c) for c in calls)  # every μ_prep prepared once
+    assert all(len(c) <= 3 for c in calls) and rec["iterations"] <= 6
+
+
+def test_size_offsets_are_quick_minus_paper_scale_walled_e_per_seed():
+    ds = study.load(BEYOND)
+    checks = xr.load_dataset(BEYOND / "preparation_checks.nc")
+    off = sc.size_offsets(ds, checks, "contact_radius")
+    pw = checks.isel(run=np.nonzero((checks["group"].values == "paper_walls")
+                                    & (checks["sample"].values == "UC2"))[0])
+    quick = ds.sel(boundary="walls", lever_arm="contact_radius", test="UC2")
+    by_seed = dict(zip(quick["seed"].values.tolist(), quick["void_ratio_before_shear"].values))
+    expect = np.mean([by_seed[int(k)] - e for k, e in zip(pw["seed"].values, pw["void_ratio"].values)])
+    assert off["UC2"] == pytest.approx(expect, abs=1e-12)
+    assert all(v > 0 for v in off.values())                            # the smaller box is looser
+    with pytest.raises(ValueError, match="overlap"):
+        sc.size_offsets(ds, checks, "overlap")
+
+
+def test_the_command_line_writes_its_record_atomically(monkeypatch, tmp_path):
+    monkeypatch.setattr(sc, "evaluate", _fake_evaluate([]))
+    out = tmp_path / "rec.json"
+    assert sc.main(["--boundary", "walls", "--seeds", "1,2,3", "--target-offsets", "UC1=-0.04,UC3=-0.1",
+                    "--tol", "0.003", "--out", str(out)]) == 0
+    rec = json.loads(out.read_text())
+    assert rec["row"] == {"boundary": "walls", "lever_arm": "contact_radius", "scale": "quick",
+                          "seeds": [1, 2, 3], "initial_solid_fraction": sc.STUDY_CLOUD}
+    assert rec["targets"]["UC1"] == pytest.approx(0.745 - 0.04) and rec["targets"]["UC2"] == 0.783
+    assert rec["samples"]["UC1"]["within_tol"] and not list(tmp_path.glob("*.tmp"))
+    with pytest.raises(SystemExit, match="UC4"):
+        sc.main(["--target-offsets", "UC4=0.1", "--out", str(out)])
+
+
+def test_one_real_evaluation_prepares_each_seed_and_reuses_its_files(tmp_path):
+    row = sc.Row("walls", "contact_radius", "ci", (1,))
+    first = sc.evaluate(row, {0.12: "UC1"}, tmp_path, workers=1)
+    assert len(first) == 1 and first[0]["converged"] and first[0]["seeds"] == [1]
+    assert 0.5 < first[0]["e_interior"] < first[0]["e"] < 1.2
+    assert len(list(tmp_path.glob("UC1-seed1-*.sample.nc"))) == 1
+    again = sc.evaluate(row, {0.12: "UC1"}, tmp_path, workers=1)     # reused: the same numbers
+    assert again[0]["e"] == first[0]["e"]
+
+
+def test_the_book_table_marks_where_each_sample_landed(monkeypatch):
+    monkeypatch.setattr(sc, "evaluate", _fake_evaluate([]))
+    rec = sc.calibrate(sc.Row(), {"UC1": 0.70, "UC2": 0.90, "UC3": 0.72}, "unused", tol=0.002, log=lambda *_: None)
+    rows = sc.table_rows(rec)
+    assert len(rows) == len(rec["evaluations"]) and all(len(r) == len(sc.TABLE_HEADER) for r in rows)
+    marks = " ".join(r[-1] for r in rows)
+    assert "UC1 (0.700)" in marks and "UC2 (0.900, missed)" in marks and "UC3 (0.720)" in marks
