@@ -41,7 +41,8 @@ def test_rows_distances_and_the_closest_row(tmp_path):
                          "void_ratio": ("run", np.array([0.75, 0.79, 0.80] * 3))})
     rows = study.rows(ds, checks)
     by = {(r["boundary"], r["lever_arm"]): r for r in rows}
-    assert len(rows) == 4
+    assert len(rows) == 6 and [r["run"] for r in rows] == [True] * 4 + [False] * 2   # length: no file
+    assert all(np.isnan(by[(b, "length")]["distance"]) for b in study.BOUNDARIES)
     ov = by[("periodic", "overlap")]
     assert np.isclose(ov["distance"], np.mean([0.001, 0.001, 0.001]))
     assert ov["response_matches"] == (9, 9) and ov["n_l_within"] == (2, 3) and all(ov["ordered"])
@@ -51,7 +52,8 @@ def test_rows_distances_and_the_closest_row(tmp_path):
     assert not np.isfinite(by[("walls", "contact_radius")]["distance"])   # no paper-scale samples
     assert study.closest(rows) is ov
     table = study.table_rows(rows)
-    assert len(table) == 4 and all(len(t) == len(study.TABLE_HEADER) for t in table)
+    assert len(table) == 6 and all(len(t) == len(study.TABLE_HEADER) for t in table)
+    assert table[-1][:3] == ["walls", "length", "not run yet"]
     assert "DDD QQQ FFF" in [t[6] for t in table]
 
 

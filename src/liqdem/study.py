@@ -97,10 +97,30 @@ def row_summary(ds, boundary: str, lever_arm: str, paper_walls: dict) -> dict:
     return out
 
 
+STUDY_LEVER_ARMS = ("contact_radius", "overlap", "length")
+"""The readings of μ_r = 12 the study compares (``book/campaigns/model_form_<lever_arm>.yaml``)."""
+BOUNDARIES = ("periodic", "walls")
+
+
+def _not_run(boundary: str, lever_arm: str) -> dict:
+    nan3 = np.full(3, np.nan)
+    out = {"boundary": boundary, "lever_arm": lever_arm, "seeds": [], "n_l": np.array([]), "ordered": [],
+           "distance": np.nan, "distance_scale": "paper" if boundary == "walls" else "quick",
+           "paper_scale_seeds": 0, "response_matches": (0, 0), "n_l_within": (0, 0), "run": False}
+    for s in SAMPLES:
+        out[f"e_{s}"], out[f"e_interior_{s}"], out[f"response_{s}"] = nan3, nan3, []
+    return out
+
+
 def rows(ds, checks=None) -> list[dict]:
-    """Every (boundary, lever arm) row of the study, run or not."""
+    """Every (boundary, lever arm) row of the study, in :data:`STUDY_LEVER_ARMS` × :data:`BOUNDARIES`
+    order; a row whose campaign file is not there has ``run`` False and NaN observables."""
     pw = paper_scale_walls(checks)
-    return [row_summary(ds, b, a, pw) for a in ds["lever_arm"].values for b in ds["boundary"].values]
+    have = set(ds["lever_arm"].values) if ds is not None else set()
+    arms = list(STUDY_LEVER_ARMS) + [a for a in (ds["lever_arm"].values if ds is not None else ())
+                                     if a not in STUDY_LEVER_ARMS]
+    return [{**row_summary(ds, b, a, pw), "run": True} if a in have else _not_run(b, a)
+            for a in arms for b in BOUNDARIES]
 
 
 def closest(study_rows: list[dict]) -> dict | None:
@@ -124,6 +144,9 @@ def table_rows(study_rows: list[dict]) -> list[list[str]]:
     """Rows of the book's table: one line per study row."""
     out = []
     for r in study_rows:
+        if not r.get("run", True):
+            out.append([r["boundary"], r["lever_arm"], "not run yet"] + ["–"] * (len(TABLE_HEADER) - 3))
+            continue
         resp = " ".join("".join(LETTER.get(x, "·") if x else "–" for x in r[f"response_{s}"]) for s in SAMPLES)
         nl = " ".join(str(int(x)) if np.isfinite(x) and x > 0 else ("–" if not np.isfinite(x) else "none")
                       for x in r["n_l"])
