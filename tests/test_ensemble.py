@@ -57,6 +57,10 @@ def test_robustness_file(campaigns, tmp_path):
 
 
 def test_csr_and_size_files(campaigns, tmp_path):
+    one = ensemble.build(campaigns, tmp_path / "no-paper-data", tmp_path / "one", only=("robustness",))
+    assert list(one) == ["robustness"] and [p.name for p in (tmp_path / "one").iterdir()] == ["robustness.nc"]
+    with pytest.raises(ValueError, match="sizes"):
+        ensemble.build(campaigns, tmp_path / "no-paper-data", tmp_path / "one", only=("sizes",))
     paths = ensemble.build(campaigns, tmp_path / "no-paper-data", tmp_path / "out")
     csr = xr.load_dataset(paths["csr"])
     # 40 kPa from the csr campaign, 60 kPa (the preset) from the robustness campaign

@@ -278,14 +278,22 @@ def default_mismatch(ds: xr.Dataset) -> str | None:
     return "; ".join(why) or None
 
 
-def build(campaigns_dir, paper_dir, out_dir) -> dict[str, Path]:
-    """Write robustness.nc, csr.nc and size.nc into ``out_dir`` from the campaign outputs."""
+ENSEMBLE_FILES = ("robustness", "csr", "size")
+
+
+def build(campaigns_dir, paper_dir, out_dir, only=ENSEMBLE_FILES) -> dict[str, Path]:
+    """Write robustness.nc, csr.nc and size.nc (those named in ``only``) into ``out_dir`` from the
+    campaign outputs."""
     c = Path(campaigns_dir)
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    made = {"robustness": robustness(c / "robustness.yaml"),
-            "csr": csr_curve(c / "csr.yaml", c / "robustness.yaml"),
-            "size": size_check(c / "size_ci.yaml", c / "robustness.yaml", paper_dir)}
+    unknown = set(only) - set(ENSEMBLE_FILES)
+    if unknown:
+        raise ValueError(f"only: {', '.join(sorted(unknown))} not one of {', '.join(ENSEMBLE_FILES)}")
+    makers = {"robustness": lambda: robustness(c / "robustness.yaml"),
+              "csr": lambda: csr_curve(c / "csr.yaml", c / "robustness.yaml"),
+              "size": lambda: size_check(c / "size_ci.yaml", c / "robustness.yaml", paper_dir)}
+    made = {name: makers[name]() for name in ENSEMBLE_FILES if name in only}
     paths = {}
     for name, ds in made.items():
         for coord, long_name in COUNT_COORDS.items():  # every numeric variable has units (kind ensemble)
@@ -314,8 +322,13 @@ def main(argv=None) -> int:  # pragma: no cover - used by `make beyond`
     ap.add_argument("--campaigns", default="book/campaigns", help="folder of the campaign specs (default: book/campaigns)")
     ap.add_argument("--paper", default="data/paper", help="paper-scale data folder for the size check (default: data/paper)")
     ap.add_argument("--out", default="book/data/beyond", help="output folder (default: book/data/beyond)")
+    ap.add_argument("--only", default=",".join(ENSEMBLE_FILES),
+                    help=f"comma-separated files to build, of {', '.join(ENSEMBLE_FILES)} (default: all)")
     a = ap.parse_args(argv)
-    for name, p in build(a.campaigns, a.paper, a.out).items():
+    only = tuple(x.strip() for x in a.only.split(",") if x.strip())
+    if set(only) - set(ENSEMBLE_FILES):
+        ap.error(f"--only: {a.only!r}: each must be one of {', '.join(ENSEMBLE_FILES)}")
+    for name, p in build(a.campaigns, a.paper, a.out, only).items():
         print(f"{name}: {p} ({p.stat().st_size / 1e3:.0f} kB)")
     return 0
 
