@@ -60,8 +60,8 @@ def default_jobs(lever_arm: str = "contact_radius", rate_seeds=(1,), paper_seeds
             for f in RATE_FACTORS + (tuple(wall_rate_factors) if b == "walls" else ())]
     jobs += [Job("paper_walls", s, "walls", seed, "paper", lever_arm, 1.0)
              for s in ("UC1", "UC2", "UC3") for seed in paper_seeds]
-    jobs += [Job("paper_default", s, DEFAULT_BOUNDARY, seed, "paper", ROLLING_LEVER_ARM, 1.0)
-             for s in ("UC1", "UC2", "UC3") for seed in default_seeds]
+    jobs += [Job("paper_default", s, DEFAULT_BOUNDARY, seed, "paper", ROLLING_LEVER_ARM, 1.0)  # seed-major:
+             for seed in default_seeds for s in ("UC1", "UC2", "UC3")]   # a partial run covers every sample
     return jobs
 
 
