@@ -7,7 +7,7 @@ our numbers; the criteria are never loosened to make a test pass.  The numbers i
 from the ci data of 2026-12-17 (second session) on an AVX2 machine, in the default configuration
 (six walls, lever arm μ_r·a, μ_prep calibrated on seeds 1–3 at quick scale: 0.1561 / 0.2300 /
 0.2545): at N = 1000 the box is about ten grains wide, so its global void ratios (0.846 / 0.903 /
-0.909) lie far above the paper's 0.745 / 0.783 / 0.792, which the calibration aims at at the paper's
+0.909) lie far above the paper's 0.745 / 0.783 / 0.792, which the calibration meets (to 0.002 in the seed means) at the paper's
 size.  The results are chaotic, so another CPU's rounding gives another, equally valid draw; an
 xfail that passes shows as XPASS.  The book's status chapter shows the same table for the book's data.
 """
