@@ -232,9 +232,10 @@ def _seed_coord(seeds) -> tuple:
     return ("seed", np.asarray(seeds), {"units": "1", "long_name": "seed of the random cloud"})
 
 
-CONFIG_ATTRS = ("boundary", "lever_arm", "mu_prep", "initial_solid_fraction")
-"""The preparation settings a compact file records (``config_<name>`` attributes, JSON): the values its
-runs used, so the book can tell a file made with another configuration than today's default."""
+CONFIG_ATTRS = ("boundary", "lever_arm", "initial_solid_fraction")
+"""The preparation settings a compact file records (``config_<name>`` attributes, JSON lists of the
+values its runs used, and ``config_mu_prep`` per sample), so the book can tell a file made with
+another configuration than today's default."""
 
 
 def _provenance(files: dict) -> dict:
@@ -253,7 +254,7 @@ def _provenance(files: dict) -> dict:
             used["initial_solid_fraction"].add(prep["initial_solid_fraction"])
             sample = "UC1" if cfg["test_id"] == "UC1-cyclic" else cfg["test_id"]
             mu.setdefault(sample, set()).add(prep["mu_prep"])
-    conf = {f"config_{k}": json.dumps(sorted(v)) for k, v in used.items() if k != "mu_prep"}
+    conf = {f"config_{k}": json.dumps(sorted(v)) for k, v in used.items()}
     conf["config_mu_prep"] = json.dumps({s: sorted(v) for s, v in sorted(mu.items())})
     return {"kind": "ensemble", "Conventions": "CF-1.8", "runs": len(files), "source_commits": ", ".join(sorted(commits)),
             "compute_s": walls, "note": "compact file for the book, built by liqdem.ensemble.build", **conf,

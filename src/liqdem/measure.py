@@ -142,6 +142,7 @@ means something only in a box many grains wide: at ci scale (1000 particles) it 
 at quick 11, at the paper's size 17; in a box of a few hundred particles it is under 2 d50 wide and
 its void ratio is noise."""
 
+
 def wall_stresses(sim) -> np.ndarray:
     """(3, 2) normal stress (Pa) on the low and the high wall of each axis: F_w/A_k."""
     lk = sim.box_lengths

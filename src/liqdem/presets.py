@@ -12,7 +12,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from .paper import ROLLING_LENGTH, ROLLING_LEVER_ARM, ROLLING_RADIUS, TABLE1, Table1  # noqa: F401 (re-exported)
-from .params import LEVER_ARMS, Integration, Material, ParameterError, RollingResistance
+from .params import LEVER_ARMS, Integration, Material, ParameterError, RollingResistance  # noqa: F401
+from .paramspec import default
 from .protocols.preparation import PreparationConfig
 from .protocols.undrained import CyclicConfig, MonotonicConfig
 
@@ -39,9 +40,9 @@ DEFAULT_BOUNDARY = "walls"
 study closest to the paper's void ratios (``book/model.md``, *The model-form study*), six frictionless
 servo-controlled walls as PFC builds its sample container."""
 
-STUDY_CLOUD = 0.45
-"""Solid fraction (1) of the initial cloud in the model-form study and its calibration (the paper does
-not give it; the default ``PreparationConfig.initial_solid_fraction`` is the same value)."""
+STUDY_CLOUD = default(PreparationConfig, "initial_solid_fraction")
+"""Solid fraction (1) of the initial cloud in the model-form study and its calibration: the default of
+``PreparationConfig.initial_solid_fraction`` (0.45; the paper does not give it)."""
 
 DATA_DIR = Path(__file__).resolve().parent / "data"
 """Package data: the calibration records (``calibration_<scale>_<boundary>_<lever_arm>.json``)."""

@@ -38,8 +38,9 @@ from pathlib import Path
 
 import numpy as np
 
+from .presets import STUDY_CLOUD  # the cloud of book/campaigns/model_form_*.yaml
+
 SAMPLES = ("UC1", "UC2", "UC3")
-from .presets import STUDY_CLOUD  # noqa: E402  (the cloud of book/campaigns/model_form_*.yaml)
 
 
 @dataclass(frozen=True)
