@@ -57,6 +57,22 @@ def test_rows_distances_and_the_closest_row(tmp_path):
     assert "DDD QQQ FFF" in [t[6] for t in table]
 
 
+def test_a_campaign_of_the_monotonic_tests_only_gives_a_row_without_n_l(tmp_path):
+    """A reading whose monotonic tests ran first (no UC1-cyclic column yet) still gives its e,
+    responses and distance; N_L is missing, not zero."""
+    near = {"periodic": [0.746, 0.782, 0.793], "walls": [0.80, 0.85, 0.86]}
+    _campaign("contact_radius", near, ["dilates", "flows", "flows"], [5, 6, 7]).to_netcdf(
+        tmp_path / "model_form_contact_radius.nc")
+    _campaign("length", near, ["dilates", "qss_then_dilation", "flows"], [9, 9, 9]).sel(
+        test=["UC1", "UC2", "UC3"]).to_netcdf(tmp_path / "model_form_length.nc")
+    rows = {(r["boundary"], r["lever_arm"]): r for r in study.rows(study.load(tmp_path))}
+    ln = rows[("periodic", "length")]
+    assert ln["run"] and np.isclose(ln["distance"], 0.001) and ln["response_matches"] == (9, 9)
+    assert np.isnan(ln["n_l"]).all() and ln["n_l_within"] == (0, 0)
+    assert rows[("periodic", "contact_radius")]["n_l_within"] == (1, 3)     # 7 is within 9 ± 2
+    assert "– – –" in [t[7] for t in study.table_rows(list(rows.values()))]
+
+
 def test_the_default_configuration_is_the_closest_row_of_the_committed_study():
     """presets' default boundary and lever arm are what the study's committed files decide."""
     from liqdem import figures, presets

@@ -40,7 +40,7 @@ def load(beyond: Path | str):
     if not files:
         return None
     parts = [xr.load_dataset(f) for f in files]
-    ds = xr.concat(parts, dim="lever_arm", data_vars="all", coords="minimal", compat="override")
+    ds = xr.concat(parts, dim="lever_arm", data_vars="all", coords="minimal", compat="override", join="outer")
     order = [a for a in LEVER_ARM_ORDER if a in ds["lever_arm"].values]
     return ds.sel(lever_arm=order, scale="quick")
 
@@ -75,8 +75,11 @@ def row_summary(ds, boundary: str, lever_arm: str, paper_walls: dict) -> dict:
         codes = (np.where(done[i], r["response"].values[i].astype(float), np.nan) if "response" in r
                  else np.full(len(seeds), np.nan))
         out[f"response_{s}"] = [RESPONSES[int(c)] if np.isfinite(c) and c >= 0 else None for c in codes]
-    i = tests.index("UC1-cyclic")
-    out["n_l"] = np.where(done[i], r["initial_liquefaction_cycle"].values[i], np.nan)
+    if "UC1-cyclic" in tests:            # a partial campaign (its monotonic tests first) has no cyclic column
+        i = tests.index("UC1-cyclic")
+        out["n_l"] = np.where(done[i], r["initial_liquefaction_cycle"].values[i], np.nan)
+    else:
+        out["n_l"] = np.full(len(seeds), np.nan)
     out["ordered"] = [bool(e["UC1"][k] < e["UC2"][k] < e["UC3"][k]) if not np.isnan([e[s][k] for s in SAMPLES]).any()
                       else None for k in range(len(seeds))]
     if boundary == "walls":
