@@ -1,14 +1,15 @@
 #!/usr/bin/env python3
 """Time to solution of one data set (`make data SCALE=...`): every stage, from the files' own records.
 
-usage: time_to_solution.py DATA_DIR [--output bench/time_to_solution.json] [--make-wall SECONDS]
+usage: time_to_solution.py DATA_DIR [--output bench/time_to_solution.json] [--make-wall SECONDS] [--note TEXT]
 
 Reads the sample files (<sample>.sample.nc: the preparation stages with steps and wall time,
 and the phase split) and the test histories (<test>.nc: wall time, steps, phase split, the
 time step, the inertial number of the shear, threads) that `liqdem run all` wrote, and
 prints a table; --output writes the same as JSON (atomically).  --make-wall adds the wall
 time of the whole `make data` as measured outside (interpreter start-up and file checks
-included).  Particle-steps/s is N * steps / wall of the stage.
+included); --note records how the runs were made (e.g. that they shared the machine).
+Particle-steps/s is N * steps / wall of the stage.
 """
 import argparse
 import json
@@ -54,6 +55,7 @@ def main(argv=None):
     ap.add_argument("data_dir", help="folder written by `liqdem run all` (e.g. data/paper)")
     ap.add_argument("--output", default=None, help="JSON file to write (atomically)")
     ap.add_argument("--make-wall", type=float, default=None, help="wall time of the whole make data (s), measured outside")
+    ap.add_argument("--note", default="", help="how the runs were made, kept in the JSON (e.g. 'shared the 2 cores with ...')")
     a = ap.parse_args(argv)
     rows = stages(a.data_dir)
     if not rows:
@@ -68,7 +70,9 @@ def main(argv=None):
         print(f"{'make data (measured outside)':42s} {'':6s} {'':9s} {a.make_wall:9.1f}  ({a.make_wall / 60:.1f} min)")
     if a.output:
         doc = {"date_utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()), "data_dir": os.path.abspath(a.data_dir),
-               "nproc": os.cpu_count(), "stages": rows, "sum_of_stages_s": total, "make_data_wall_s": a.make_wall}
+               "nproc": os.cpu_count(), "stages": rows, "sum_of_stages_s": total, "make_data_wall_s": a.make_wall,
+               "steps_total": sum(r["steps"] for r in rows),
+               "particle_steps_total": sum(r["steps"] * r["n_particles"] for r in rows), "note": a.note}
         tmp = f"{a.output}.tmp{os.getpid()}"
         with open(tmp, "w") as f:
             json.dump(doc, f, indent=1)

@@ -71,8 +71,20 @@ def test_csr_and_size_files(campaigns, tmp_path):
     e = csr["void_ratio_before_shear"].values
     assert np.array_equal(e[0], e[1])
     size = xr.load_dataset(paths["size"])
-    assert list(size["scale"].values) == ["ci"] and list(size["size_test"].values) == ["UC1", "UC3"]
+    assert list(size["scale"].values) == ["ci"] and list(size["size_test"].values) == ["UC1", "UC2", "UC3"]
     assert size["size_q"].dims == ("size_test", "scale", "seed", "gamma")
+    # every run has a response type and, in the default walled box, an interior void ratio (its value
+    # means nothing in a box of 200 particles, see measure.INTERIOR_MARGIN_D50)
+    from liqdem.campaign import RESPONSES
+    ran = np.isfinite(size["void_ratio_before_shear"].values)
+    assert ran.all() and set(np.unique(size["response"].values)) <= set(range(len(RESPONSES)))
+    assert np.isfinite(size["void_ratio_interior_before_shear"].values).all()
+    assert (size["test_wall_s"].values > 0).all()
+    # UC1-cyclic of the robustness campaign beside them: 2 cycles asked for, both seeds ran
+    assert size["cyclic_cycles_run"].dims == ("scale", "seed") and (size["cyclic_cycles_run"].values >= 1).all()
+    assert (size["cyclic_test_wall_s"].values > 0).all()
+    assert set(size["claim"].values) == {"UC1-no-liquefaction", "UC1-force-trends", "UC2-quasi-steady-state",
+                                         "UC2-force-trends", "UC3-static-liquefaction", "UC3-force-trends"}
     assert ensemble.default_mismatch(size) is None     # (here the robustness runs replace size_ci's at ci)
     other = size.copy()
     other.attrs["config_mu_prep"] = json.dumps({"UC1": [0.15], "UC3": json.loads(size.attrs["config_mu_prep"])["UC3"]})

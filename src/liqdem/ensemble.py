@@ -33,9 +33,10 @@ from .campaign import case_kwargs, is_done, load_spec
 from .ncio import provenance, read_dataset, write_dataset
 
 MONOTONIC = ("UC1", "UC2", "UC3")
-SIZE_TESTS = ("UC1", "UC3")
-SIZE_CLAIMS = tuple(c.claim_id for c in claims.select("monotonic") if set(c.tests) <= set(SIZE_TESTS))
-"""The claims about UC1 or UC3 alone (static liquefaction, no liquefaction, force trends), in registry order."""
+SIZE_TESTS = MONOTONIC
+SIZE_CLAIMS = tuple(c.claim_id for c in claims.select("monotonic") if len(c.tests) == 1 and c.tests[0] in SIZE_TESTS)
+"""The claims about one monotonic test alone (static liquefaction, quasi-steady state, no liquefaction,
+force trends), in registry order."""
 CYCLIC_RECORDS = 3000
 """Most records of a cyclic series kept in robustness.nc (uniform thinning, last record kept)."""
 OUTCOME_CODE = {"reproduced": 2, "partly": 1, "not reproduced": 0}
@@ -184,7 +185,10 @@ def csr_curve(csr_spec, robustness_spec) -> xr.Dataset:
 
 
 def size_check(size_ci_spec, robustness_spec, paper_dir) -> xr.Dataset:
-    """UC1 and UC3 at ci, quick and paper scale: curves and the claims about those tests."""
+    """UC1, UC2 and UC3 at ci, quick and paper scale: curves, void ratios (global and, with walls,
+    interior), response types and the claims about each test."""
+    from .calibration import classify
+    from .campaign import RESPONSES
     files = {}
     for spec in (size_ci_spec, robustness_spec):
         for (t, s, sc, _), f in case_files(spec).items():
@@ -195,14 +199,24 @@ def size_check(size_ci_spec, robustness_spec, paper_dir) -> xr.Dataset:
         if f.is_file():
             with xr.open_dataset(f) as h:
                 files[(t, int(h.attrs["seed"]), "paper")] = f
+    cyclic = {(s, sc): f for (t, s, sc, _), f in case_files(robustness_spec).items() if t == "UC1-cyclic"}
+    f = Path(paper_dir) / "UC1-cyclic.nc"
+    if f.is_file():
+        with xr.open_dataset(f) as h:
+            cyclic[(int(h.attrs["seed"]), "paper")] = f
     scales = [s for s in ("ci", "quick", "paper") if any(k[2] == s for k in files)]
     seeds = sorted({k[1] for k in files})
+    cyclic = {k: f for k, f in cyclic.items() if k[1] in scales and k[0] in seeds}
     grid = gamma_grid()
     data = {}
     for var, (units, long_name) in CURVE_VARS.items():
         arr = np.full((len(SIZE_TESTS), len(scales), len(seeds), grid.size), np.nan)
         data[f"size_{var}"] = (("size_test", "scale", "seed", "gamma"), arr, {"units": units, "long_name": long_name})
     e0 = np.full((len(SIZE_TESTS), len(scales), len(seeds)), np.nan)
+    e_in = np.full_like(e0, np.nan)
+    wall = np.full_like(e0, np.nan)
+    prep_wall = np.full_like(e0, np.nan)
+    response = np.full(e0.shape, -1, dtype=np.int8)
     npart = np.full(len(scales), np.nan)
     outcome = np.full((len(scales), len(seeds), len(SIZE_CLAIMS)), -1, dtype=np.int8)
     for (t, s, sc), f in files.items():
@@ -211,11 +225,39 @@ def size_check(size_ci_spec, robustness_spec, paper_dir) -> xr.Dataset:
         for var in CURVE_VARS:
             data[f"size_{var}"][1][a, b, c] = on_grid(h, var, grid)
         e0[a, b, c] = float(h.attrs["void_ratio_before_shear"])
+        if "void_ratio_interior" in h:
+            e_in[a, b, c] = float(h["void_ratio_interior"].values[0])
+        wall[a, b, c] = float(h.attrs.get("test_wall_s", np.nan))
+        prep_wall[a, b, c] = float(h.attrs.get("preparation_wall_s", np.nan))
+        response[a, b, c] = RESPONSES.index(classify(h["q"].values, h["p"].values,
+                                                     h["axial_strain"].values)["classification"])
         npart[b] = int(h.attrs["n_particles"])
         for k, cid in enumerate(SIZE_CLAIMS):
             if claims.get(cid).tests == (t,):
                 outcome[b, c, k] = OUTCOME_CODE[claims.get(cid).decide({t: h}).outcome]
     data["void_ratio_before_shear"] = (("size_test", "scale", "seed"), e0, {"units": "1", "long_name": "void ratio before shear"})
+    data["void_ratio_interior_before_shear"] = (("size_test", "scale", "seed"), e_in, {
+        "units": "1", "long_name": "void ratio of the interior region before shear (walls; NaN for a periodic cell)"})
+    data["response"] = (("size_test", "scale", "seed"), response, {
+        "units": "1", "long_name": "type of the undrained monotonic response (liqdem.calibration.classify)",
+        "flag_values": np.arange(len(RESPONSES), dtype=np.int8), "flag_meanings": " ".join(RESPONSES),
+        "_FillValue": np.int8(-1)})
+    data["test_wall_s"] = (("size_test", "scale", "seed"), wall, {
+        "units": "s", "long_name": "wall time of the test (its preparation not included)"})
+    data["preparation_wall_s"] = (("size_test", "scale", "seed"), prep_wall, {
+        "units": "s", "long_name": "wall time of the preparation of the test's sample"})
+    n_l, n_cyc, cwall = (np.full((len(scales), len(seeds)), np.nan) for _ in range(3))
+    for (s_, sc), f in cyclic.items():
+        h = read_dataset(f, "history")
+        b, c = scales.index(sc), seeds.index(s_)
+        nl = int(h.attrs.get("initial_liquefaction_cycle", -1))
+        n_l[b, c] = nl if nl > 0 else np.nan
+        n_cyc[b, c] = int(h["cycle_number"].values.max()) if h.sizes.get("cycle_index", 0) else 0
+        cwall[b, c] = float(h.attrs.get("test_wall_s", np.nan))
+    data["cyclic_initial_liquefaction_cycle"] = (("scale", "seed"), n_l, {
+        "units": "1", "long_name": "cycle of initial liquefaction of UC1-cyclic (NaN: none, or not run)"})
+    data["cyclic_cycles_run"] = (("scale", "seed"), n_cyc, {"units": "1", "long_name": "cycles UC1-cyclic ran (NaN: not run)"})
+    data["cyclic_test_wall_s"] = (("scale", "seed"), cwall, {"units": "s", "long_name": "wall time of UC1-cyclic"})
     data["n_particles"] = (("scale",), npart, {"units": "1", "long_name": "number of particles"})
     data["claim_outcome"] = (("scale", "seed", "claim"), outcome, {"units": "1", "long_name": "claim outcome",
                              "flag_values": np.array([-1, 0, 1, 2], np.int8),
@@ -223,7 +265,7 @@ def size_check(size_ci_spec, robustness_spec, paper_dir) -> xr.Dataset:
     ds = xr.Dataset(data, coords={"size_test": list(SIZE_TESTS), "scale": scales, "seed": _seed_coord(seeds),
                                   "gamma": ("gamma", grid, {"units": "1", "long_name": "shear strain"}),
                                   "claim": list(SIZE_CLAIMS)})
-    ds.attrs.update(_provenance(files))
+    ds.attrs.update(_provenance({**files, **{("UC1-cyclic", *k): f for k, f in cyclic.items()}}))
     return ds
 
 
