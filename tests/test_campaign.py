@@ -59,6 +59,13 @@ def test_campaign_runs_fails_one_resumes_and_combines(tmp_path):
     r2 = run_campaign(spec, workers=2, quiet=True)
     assert (r2["run"], r2["skipped"], r2["failed"]) == (0, 2, 2)
     assert not multiprocessing.active_children()
+    # combine only: a grown spec runs nothing; its new cases are missing, the finished ones kept as they are
+    spec.write_text(SPEC.replace("seed: [1, 2]", "seed: [1, 2, 3]"))
+    assert main(["campaign", str(spec), "--combine-only", "--quiet"]) == 0
+    part = xr.load_dataset(r["dataset"])
+    assert dict(part.sizes)["seed"] == 3 and not (tmp_path / "out" / "cases" / "test=UC1__seed=3__scale=ci__mu_prep=0.143").exists()
+    assert list(part["status"].sel(test="UC1", scale="ci", mu_prep=0.143).values) == [0, 0, 2]
+    assert np.array_equal(part["q_peak"].sel(seed=[1, 2]).values, ds["q_peak"].values, equal_nan=True)
 
 
 def test_spec_errors_name_the_field(tmp_path):

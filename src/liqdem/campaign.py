@@ -306,10 +306,12 @@ def _client(scheduler, workers):
 
 
 def run_campaign(spec: Spec | str | os.PathLike, *, scheduler: str | None = None, workers: int = 2,
-                 quiet: bool = False) -> dict:
+                 quiet: bool = False, combine_only: bool = False) -> dict:
     """Run (or resume) a campaign and write the combined Dataset.
 
-    Returns ``{"total", "run", "skipped", "failed", "failures": [{key, error, ...}], "dataset": path}``.
+    ``combine_only``: run nothing, only combine the cases finished so far (the others get status
+    "missing"), e.g. to use part of a long campaign while the rest waits for another session.
+    Returns ``{"total", "run", "skipped", "failed", "missing", "failures": [{key, error, ...}], "dataset": path}``.
     """
     from .preflight import check_output_dir, check_scheduler
     spec = spec if isinstance(spec, Spec) else load_spec(spec)
@@ -330,6 +332,11 @@ def run_campaign(spec: Spec | str | os.PathLike, *, scheduler: str | None = None
         else:
             todo[key] = kw
     failures, ran = [], 0
+    if combine_only:
+        ds_path = out / f"{spec.name}.nc"
+        combine(spec, missing=set(todo)).pipe(_write_nc, ds_path)
+        return {"total": len(points), "run": 0, "skipped": skipped, "failed": 0, "missing": len(todo),
+                "failures": [], "dataset": ds_path}
     # one preparation task per distinct sample; a case that cannot even be configured fails here
     from .api import check_case, shared_sample_path
     from .presets import case
@@ -391,12 +398,13 @@ def run_campaign(spec: Spec | str | os.PathLike, *, scheduler: str | None = None
     _write_json(out / "failures.json", failures)
     ds_path = out / f"{spec.name}.nc"
     combine(spec, failed={f["key"] for f in failures}).pipe(_write_nc, ds_path)
-    return {"total": len(points), "run": ran, "skipped": skipped, "failed": len(failures),
+    return {"total": len(points), "run": ran, "skipped": skipped, "failed": len(failures), "missing": 0,
             "failures": failures, "dataset": ds_path}
 
 
-def combine(spec: Spec, failed=frozenset()):
-    """The combined Dataset of a campaign from its case files (NaN where missing or failed)."""
+def combine(spec: Spec, failed=frozenset(), missing=frozenset()):
+    """The combined Dataset of a campaign from its case files (NaN where missing or failed); the keys in
+    ``missing`` count as missing whatever their folder holds (e.g. a file of another configuration)."""
     import numpy as np, xarray as xr  # noqa: E401
     from .api import summary
     from .calibration import classify
@@ -413,7 +421,7 @@ def combine(spec: Spec, failed=frozenset()):
         idx = tuple(coords[n].index(pt[n]) for n in dims)
         f = Path(spec.out) / "cases" / key / f"{pt['test']}.nc"
         ds, problems = open_checked(f, "history") if f.is_file() else (None, ["missing"])
-        if key in failed or ds is None or problems:
+        if key in failed or key in missing or ds is None or problems:
             status[idx] = 1 if key in failed else 2
             continue
         s = summary(ds)

@@ -184,6 +184,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--workers", type=int, default=2, metavar="N",
                    help="worker processes of the LocalCluster, one thread each (default: 2)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.add_argument("--combine-only", action="store_true",
+                   help="run nothing: write OUT/<name>.nc from the cases finished so far (the others marked "
+                        "missing), e.g. to use part of a campaign that another session will finish")
     p = sub.add_parser("params", help="list the parameters: default, unit, allowed values, meaning",
                        description="The declared parameters (liqdem.paramspec) of the paper's Table 1, the "
                                    "material, the time integration and the protocols: default (the value a "
@@ -412,9 +415,10 @@ def _cmd_campaign(args):
     from .params import ParameterError
     if isinstance(args.workers, bool) or not 1 <= args.workers <= 1024:
         raise ParameterError(f"--workers = {args.workers} must be an integer in [1, 1024]")
-    r = run_campaign(args.spec, scheduler=args.scheduler, workers=args.workers, quiet=args.quiet)
+    r = run_campaign(args.spec, scheduler=args.scheduler, workers=args.workers, quiet=args.quiet,
+                     combine_only=args.combine_only)
     print(f"campaign: {r['total']} cases, {r['run']} run, {r['skipped']} skipped (done before), "
-          f"{r['failed']} failed -> {r['dataset']}")
+          f"{r['failed']} failed" + (f", {r['missing']} not run yet" if r["missing"] else "") + f" -> {r['dataset']}")
     for f in r["failures"]:
         print(f"  failed {f['key']}: {f['error']}", file=sys.stderr)
     return 1 if r["failed"] else 0

@@ -13,8 +13,10 @@ that the book's "Beyond the paper" chapter plots, so the chapter does not need t
     cycles to initial liquefaction ``n_liq`` against the cyclic amplitude (dims ``(q_amp, seed)``;
     NaN where the test did not liquefy within ``cycles_run``).
 ``size.nc``
-    UC1 and UC3 curves for every scale and seed (dims ``(size_test, scale, seed, gamma)``) and the
-    claims about those two tests.
+    UC1, UC2 and UC3 curves for every scale and seed (dims ``(size_test, scale, seed, gamma)``), their
+    void ratios (global and interior), response types, wall times and the claims about each test
+    (dims ``(size_test, scale, seed)`` / ``(scale, seed, claim)``), and UC1-cyclic's cycle of initial
+    liquefaction per scale and seed.
 
 Interpolation onto the grid is linear in the recorded shear strain (monotone in these tests); grid
 points past the end of a run are NaN.
