@@ -21,6 +21,31 @@ def test_default_jobs_cover_the_rate_check_and_the_paper_scale_walls():
     assert all(pc.case_of(j).preparation == presets.case(j.sample, "paper", j.seed).preparation for j in default)
 
 
+def test_paper_scale_walls_for_several_readings():
+    jobs = [j for j in pc.default_jobs(paper_lever_arms=("contact_radius", "length")) if j.group == "paper_walls"]
+    assert len(jobs) == 18 and {j.lever_arm for j in jobs} == {"contact_radius", "length"}
+    assert [j.seed for j in jobs[:3]] == [1, 1, 1]          # seed-major: a partial run covers every sample
+    assert all(pc.case_of(j).material.rolling.lever_arm == j.lever_arm for j in jobs)
+
+
+def _fake_job(job, work):
+    """A stand-in for run_job: a row from the job alone; the third job fails."""
+    if job.seed == 3:
+        raise RuntimeError("stopped")
+    return _row(job, 0.7 + 0.01 * job.seed, 0.65, 100)
+
+
+def test_a_run_stopped_part_way_leaves_the_jobs_done_in_the_table(tmp_path):
+    import pytest
+    jobs = [pc.Job("paper_walls", "UC1", "walls", k, "paper", "contact_radius", 1.0) for k in (1, 2, 3)]
+    out = tmp_path / "checks.nc"
+    with pytest.raises(RuntimeError, match="stopped"):
+        pc.run(jobs, tmp_path / "work", out, workers=1, quiet=True, runner=_fake_job)
+    assert validate_file(out) == []
+    with xr.open_dataset(out) as ds:
+        assert list(ds["seed"].values) == [1, 2] and np.allclose(ds["void_ratio"].values, [0.71, 0.72])
+
+
 def test_a_job_prepares_its_sample_at_the_halved_rate_and_the_table_validates(tmp_path):
     job = pc.Job("rate", "UC1", "walls", 1, "ci", "contact_radius", 0.5)
     c = pc.case_of(job)

@@ -71,6 +71,16 @@ def test_a_campaign_of_the_monotonic_tests_only_gives_a_row_without_n_l(tmp_path
     assert np.isnan(ln["n_l"]).all() and ln["n_l_within"] == (0, 0)
     assert rows[("periodic", "contact_radius")]["n_l_within"] == (1, 3)     # 7 is within 9 ± 2
     assert "– – –" in [t[7] for t in study.table_rows(list(rows.values()))]
+    # a walled row with one paper-scale seed shows its distance but is not ranked
+    checks = xr.Dataset({"group": ("run", np.array(["paper_walls"] * 3, object)),
+                         "lever_arm": ("run", np.array(["length"] * 3, object)),
+                         "sample": ("run", np.array(["UC1", "UC2", "UC3"], object)),
+                         "void_ratio": ("run", np.array([0.745, 0.783, 0.792]))})
+    srows = study.rows(study.load(tmp_path), checks)
+    w = next(r for r in srows if (r["boundary"], r["lever_arm"]) == ("walls", "length"))
+    assert w["paper_scale_seeds"] == 1 and np.isclose(w["distance"], 0.0)
+    assert study.closest(srows)["lever_arm"] != "length" or study.closest(srows)["boundary"] != "walls"
+    assert "0.000 (paper, 1 seed: not ranked)" in [t[8] for t in study.table_rows(srows)]
 
 
 def test_the_default_configuration_is_the_closest_row_of_the_committed_study():

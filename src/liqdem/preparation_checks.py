@@ -50,16 +50,19 @@ class Job:
 
 
 def default_jobs(lever_arm: str = "contact_radius", rate_seeds=(1,), paper_seeds=(1, 2, 3),
-                 rate_samples=("UC1", "UC3"), wall_rate_factors=(), default_seeds=()) -> list[Job]:
+                 rate_samples=("UC1", "UC3"), wall_rate_factors=(), default_seeds=(),
+                 paper_lever_arms=None) -> list[Job]:
     """The rate check (``rate_samples`` × periodic/walls × ``rate_seeds`` × :data:`RATE_FACTORS`, quick;
-    walls also at ``wall_rate_factors``), the paper-scale walled samples (UC1–UC3 × ``paper_seeds``)
-    and the default configuration's samples at the paper's size (UC1–UC3 × ``default_seeds``)."""
+    walls also at ``wall_rate_factors``), the paper-scale walled samples (UC1–UC3 × ``paper_seeds`` for
+    each reading of ``paper_lever_arms``, default: ``lever_arm`` alone) and the default configuration's
+    samples at the paper's size (UC1–UC3 × ``default_seeds``)."""
     from .presets import DEFAULT_BOUNDARY, ROLLING_LEVER_ARM
     jobs = [Job("rate", s, b, seed, "quick", lever_arm, f)
             for s in rate_samples for b in ("periodic", "walls") for seed in rate_seeds
             for f in RATE_FACTORS + (tuple(wall_rate_factors) if b == "walls" else ())]
-    jobs += [Job("paper_walls", s, "walls", seed, "paper", lever_arm, 1.0)
-             for s in ("UC1", "UC2", "UC3") for seed in paper_seeds]
+    jobs += [Job("paper_walls", s, "walls", seed, "paper", arm, 1.0)   # seed-major: a partial run
+             for arm in (paper_lever_arms or (lever_arm,))                # covers every sample
+             for seed in paper_seeds for s in ("UC1", "UC2", "UC3")]
     jobs += [Job("paper_default", s, DEFAULT_BOUNDARY, seed, "paper", ROLLING_LEVER_ARM, 1.0)  # seed-major:
              for seed in default_seeds for s in ("UC1", "UC2", "UC3")]   # a partial run covers every sample
     return jobs
@@ -173,24 +176,32 @@ def worst_rate_change(pairs: list[dict], boundary: str, interior: bool = False) 
     return max(v) if v else float("nan")
 
 
-def run(jobs: list[Job], work: Path, out: Path, workers: int = 2, quiet: bool = False) -> Path:
-    """Run ``jobs`` on ``workers`` processes (one numba thread each) and write the table to ``out``."""
+def run(jobs: list[Job], work: Path, out: Path, workers: int = 2, quiet: bool = False, runner=None) -> Path:
+    """Run ``jobs`` on ``workers`` processes (one numba thread each) and write the table to ``out``.
+
+    The table is rewritten (atomically) after every finished job, in job order, so a run stopped part
+    way leaves the jobs done so far in ``out``; a rerun reuses their sample files and goes on.
+    ``runner(job, work) -> row`` replaces :func:`run_job` (tests)."""
+    runner = runner or run_job
     from .ncio import write_dataset
     work.mkdir(parents=True, exist_ok=True)
-    rows = []
+    done: dict[int, dict] = {}
     bar = None
     if not quiet:
         from tqdm import tqdm
         bar = tqdm(total=len(jobs), desc="preparation checks", unit="sample", dynamic_ncols=True)
     with ProcessPoolExecutor(max_workers=workers) as pool:
-        futs = {pool.submit(run_job, j, str(work)): j for j in jobs}
+        # the jobs whose sample is on disk first (they only read it), so a run stopped part way keeps
+        # every row it had before; the table keeps the jobs' order whatever order they finish in
+        order = sorted(range(len(jobs)), key=lambda k: not (work / f"{jobs[k].name}.sample.nc").is_file())
+        futs = {pool.submit(runner, jobs[k], str(work)): k for k in order}
         for f in as_completed(futs):
-            rows.append(f.result())
+            done[futs[f]] = f.result()
+            write_dataset(table([done[k] for k in sorted(done)]), out, "ensemble")
             if bar is not None:
                 bar.update(1)
     if bar is not None:
         bar.close()
-    write_dataset(table(rows), out, "ensemble")
     return out
 
 
@@ -207,6 +218,9 @@ def main(argv=None) -> int:  # pragma: no cover - used by `make beyond`
     ap.add_argument("--rate-seeds", default="1", help="seeds of the rate check, comma separated (default: 1)")
     ap.add_argument("--paper-seeds", default="1,2,3",
                     help="seeds of the paper-scale walled samples, comma separated (default: 1,2,3)")
+    ap.add_argument("--paper-lever-arms", default="",
+                    help="rolling readings of the paper-scale walled samples, comma separated, e.g. "
+                         "contact_radius,overlap,length (default: --lever-arm's)")
     ap.add_argument("--default-seeds", default="",
                     help="seeds of the default configuration's samples at the paper's size, comma separated "
                          "(default: none)")
@@ -215,9 +229,14 @@ def main(argv=None) -> int:  # pragma: no cover - used by `make beyond`
     ap.add_argument("--quiet", action="store_true", help="no progress bar")
     a = ap.parse_args(argv)
     seeds = lambda s: tuple(int(x) for x in s.split(",") if x)  # noqa: E731
+    from .kernels.contact_law import LEVER_ARMS
+    for arm in [a.lever_arm] + [x for x in a.paper_lever_arms.split(",") if x]:
+        if arm not in LEVER_ARMS:
+            ap.error(f"rolling reading {arm!r}: not one of {', '.join(LEVER_ARMS)}")
     jobs = default_jobs(a.lever_arm, seeds(a.rate_seeds), seeds(a.paper_seeds),
                         wall_rate_factors=tuple(float(x) for x in a.wall_rate_factors.split(",") if x),
-                        default_seeds=seeds(a.default_seeds))
+                        default_seeds=seeds(a.default_seeds),
+                        paper_lever_arms=tuple(x for x in a.paper_lever_arms.split(",") if x) or None)
     print(run(jobs, Path(a.work), Path(a.out), a.workers, a.quiet))
     return 0
 

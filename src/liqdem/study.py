@@ -143,6 +143,16 @@ def _fmt_e(v) -> str:
     return f"{v.mean():.3f} [{v.min():.3f}–{v.max():.3f}]" if v.size > 1 else f"{v[0]:.3f}"
 
 
+def _fmt_distance(r: dict) -> str:
+    """'0.025 (paper)'; a walled row with fewer than three paper-scale seeds is shown but not ranked."""
+    if not np.isfinite(r["distance"]):
+        return "–"
+    k = r.get("paper_scale_seeds", 0)
+    if r["distance_scale"] == "paper" and k < 3:
+        return f"{r['distance']:.3f} (paper, {k} seed{'s' if k != 1 else ''}: not ranked)"
+    return f"{r['distance']:.3f} ({r['distance_scale']})"
+
+
 def table_rows(study_rows: list[dict]) -> list[list[str]]:
     """Rows of the book's table: one line per study row."""
     out = []
@@ -158,7 +168,7 @@ def table_rows(study_rows: list[dict]) -> list[list[str]]:
         m = r["response_matches"]
         out.append([r["boundary"], r["lever_arm"]] + [_fmt_e(r[f"e_{s}"]) for s in SAMPLES]
                    + [interior, resp, nl,
-                      "–" if not np.isfinite(r["distance"]) else f"{r['distance']:.3f} ({r['distance_scale']})",
+                      _fmt_distance(r),
                       f"{m[0]}/{m[1]}" if m[1] else "–",
                       " ".join("✔" if o else ("✘" if o is False else "–") for o in r["ordered"])])
     return out
