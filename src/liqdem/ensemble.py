@@ -201,14 +201,8 @@ def size_check(size_ci_spec, robustness_spec, paper_dir) -> xr.Dataset:
         if f.is_file():
             with xr.open_dataset(f) as h:
                 files[(t, int(h.attrs["seed"]), "paper")] = f
-    cyclic = {(s, sc): f for (t, s, sc, _), f in case_files(robustness_spec).items() if t == "UC1-cyclic"}
-    f = Path(paper_dir) / "UC1-cyclic.nc"
-    if f.is_file():
-        with xr.open_dataset(f) as h:
-            cyclic[(int(h.attrs["seed"]), "paper")] = f
     scales = [s for s in ("ci", "quick", "paper") if any(k[2] == s for k in files)]
     seeds = sorted({k[1] for k in files})
-    cyclic = {k: f for k, f in cyclic.items() if k[1] in scales and k[0] in seeds}
     grid = gamma_grid()
     data = {}
     for var, (units, long_name) in CURVE_VARS.items():
@@ -248,18 +242,8 @@ def size_check(size_ci_spec, robustness_spec, paper_dir) -> xr.Dataset:
         "units": "s", "long_name": "wall time of the test (its preparation not included)"})
     data["preparation_wall_s"] = (("size_test", "scale", "seed"), prep_wall, {
         "units": "s", "long_name": "wall time of the preparation of the test's sample"})
-    n_l, n_cyc, cwall = (np.full((len(scales), len(seeds)), np.nan) for _ in range(3))
-    for (s_, sc), f in cyclic.items():
-        h = read_dataset(f, "history")
-        b, c = scales.index(sc), seeds.index(s_)
-        nl = int(h.attrs.get("initial_liquefaction_cycle", -1))
-        n_l[b, c] = nl if nl > 0 else np.nan
-        n_cyc[b, c] = int(h["cycle_number"].values.max()) if h.sizes.get("cycle_index", 0) else 0
-        cwall[b, c] = float(h.attrs.get("test_wall_s", np.nan))
-    data["cyclic_initial_liquefaction_cycle"] = (("scale", "seed"), n_l, {
-        "units": "1", "long_name": "cycle of initial liquefaction of UC1-cyclic (NaN: none, or not run)"})
-    data["cyclic_cycles_run"] = (("scale", "seed"), n_cyc, {"units": "1", "long_name": "cycles UC1-cyclic ran (NaN: not run)"})
-    data["cyclic_test_wall_s"] = (("scale", "seed"), cwall, {"units": "s", "long_name": "wall time of UC1-cyclic"})
+    cyclic, cyclic_data = _size_cyclic(robustness_spec, paper_dir, scales, seeds)
+    data.update(cyclic_data)
     data["n_particles"] = (("scale",), npart, {"units": "1", "long_name": "number of particles"})
     data["claim_outcome"] = (("scale", "seed", "claim"), outcome, {"units": "1", "long_name": "claim outcome",
                              "flag_values": np.array([-1, 0, 1, 2], np.int8),
@@ -269,6 +253,31 @@ def size_check(size_ci_spec, robustness_spec, paper_dir) -> xr.Dataset:
                                   "claim": list(SIZE_CLAIMS)})
     ds.attrs.update(_provenance({**files, **{("UC1-cyclic", *k): f for k, f in cyclic.items()}}))
     return ds
+
+
+def _size_cyclic(robustness_spec, paper_dir, scales, seeds) -> tuple[dict, dict]:
+    """UC1-cyclic beside the size check: ({(seed, scale): file}, data variables on (scale, seed)) from
+    the robustness campaign (quick) and ``paper_dir``, for the scales and seeds of the monotonic runs."""
+    files = {(s, sc): f for (t, s, sc, _), f in case_files(robustness_spec).items() if t == "UC1-cyclic"}
+    f = Path(paper_dir) / "UC1-cyclic.nc"
+    if f.is_file():
+        with xr.open_dataset(f) as h:
+            files[(int(h.attrs["seed"]), "paper")] = f
+    files = {k: f for k, f in files.items() if k[1] in scales and k[0] in seeds}
+    n_l, n_cyc, wall = (np.full((len(scales), len(seeds)), np.nan) for _ in range(3))
+    for (s, sc), f in files.items():
+        h = read_dataset(f, "history")
+        b, c = scales.index(sc), seeds.index(s)
+        nl = int(h.attrs.get("initial_liquefaction_cycle", -1))
+        n_l[b, c] = nl if nl > 0 else np.nan
+        n_cyc[b, c] = int(h["cycle_number"].values.max()) if h.sizes.get("cycle_index", 0) else 0
+        wall[b, c] = float(h.attrs.get("test_wall_s", np.nan))
+    dims = ("scale", "seed")
+    return files, {
+        "cyclic_initial_liquefaction_cycle": (dims, n_l, {
+            "units": "1", "long_name": "cycle of initial liquefaction of UC1-cyclic (NaN: none, or not run)"}),
+        "cyclic_cycles_run": (dims, n_cyc, {"units": "1", "long_name": "cycles UC1-cyclic ran (NaN: not run)"}),
+        "cyclic_test_wall_s": (dims, wall, {"units": "s", "long_name": "wall time of UC1-cyclic"})}
 
 
 def _seed_coord(seeds) -> tuple:
