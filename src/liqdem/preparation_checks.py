@@ -182,8 +182,8 @@ def run(jobs: list[Job], work: Path, out: Path, workers: int = 2, quiet: bool = 
     The table is rewritten (atomically) after every finished job, in job order, so a run stopped part
     way leaves the jobs done so far in ``out``; a rerun reuses their sample files and goes on.
     ``runner(job, work) -> row`` replaces :func:`run_job` (tests)."""
-    runner = runner or run_job
     from .ncio import write_dataset
+    runner = runner or run_job
     work.mkdir(parents=True, exist_ok=True)
     done: dict[int, dict] = {}
     bar = None
@@ -230,13 +230,14 @@ def main(argv=None) -> int:  # pragma: no cover - used by `make beyond`
     a = ap.parse_args(argv)
     seeds = lambda s: tuple(int(x) for x in s.split(",") if x)  # noqa: E731
     from .kernels.contact_law import LEVER_ARMS
-    for arm in [a.lever_arm] + [x for x in a.paper_lever_arms.split(",") if x]:
+    paper_arms = tuple(x for x in a.paper_lever_arms.split(",") if x)
+    for arm in (a.lever_arm,) + paper_arms:
         if arm not in LEVER_ARMS:
             ap.error(f"rolling reading {arm!r}: not one of {', '.join(LEVER_ARMS)}")
     jobs = default_jobs(a.lever_arm, seeds(a.rate_seeds), seeds(a.paper_seeds),
                         wall_rate_factors=tuple(float(x) for x in a.wall_rate_factors.split(",") if x),
                         default_seeds=seeds(a.default_seeds),
-                        paper_lever_arms=tuple(x for x in a.paper_lever_arms.split(",") if x) or None)
+                        paper_lever_arms=paper_arms or None)
     print(run(jobs, Path(a.work), Path(a.out), a.workers, a.quiet))
     return 0
 

@@ -126,12 +126,16 @@ def rows(ds, checks=None) -> list[dict]:
             for a in arms for b in BOUNDARIES]
 
 
+def ranked(r: dict) -> bool:
+    """Whether a row takes part in the choice: its three samples ran for at least three seeds (and, for
+    walls, at the paper's size)."""
+    return (np.isfinite(r["distance"]) and min(int(np.isfinite(r[f"e_{s}"]).sum()) for s in SAMPLES) >= 3
+            and (r["distance_scale"] == "quick" or r.get("paper_scale_seeds", 0) >= 3))
+
+
 def closest(study_rows: list[dict]) -> dict | None:
-    """The row with the smallest distance to the paper's void ratios among the rows whose three samples
-    ran for at least three seeds (and, for walls, at the paper's size); None if no row qualifies."""
-    ok = [r for r in study_rows if np.isfinite(r["distance"])
-          and min(int(np.isfinite(r[f"e_{s}"]).sum()) for s in SAMPLES) >= 3
-          and (r["distance_scale"] == "quick" or r.get("paper_scale_seeds", 0) >= 3)]
+    """The :func:`ranked` row with the smallest distance to the paper's void ratios; None if there is none."""
+    ok = [r for r in study_rows if ranked(r)]
     return min(ok, key=lambda r: r["distance"]) if ok else None
 
 
