@@ -26,19 +26,32 @@ def _campaign(arm, e_by_boundary, responses, nl):
                       coords={"test": tests, "seed": seeds, "scale": ["quick"], "boundary": bounds, "lever_arm": [arm]})
 
 
-def test_rows_distances_and_the_closest_row(tmp_path):
-    near = {"periodic": [0.746, 0.782, 0.793], "walls": [0.80, 0.85, 0.86]}
-    far = {"periodic": [0.70, 0.72, 0.73], "walls": [0.80, 0.85, 0.86]}
+def _paper_walls(arm, e, seeds):
+    """A preparation_checks table with ``seeds`` paper-scale walled samples of ``arm`` at void ratios ``e``."""
+    n = 3 * seeds
+    return xr.Dataset({"group": ("run", np.array(["paper_walls"] * n, object)),
+                       "lever_arm": ("run", np.array([arm] * n, object)),
+                       "sample": ("run", np.array(["UC1", "UC2", "UC3"] * seeds, object)),
+                       "void_ratio": ("run", np.array(list(e) * seeds))})
+
+
+NEAR = {"periodic": [0.746, 0.782, 0.793], "walls": [0.80, 0.85, 0.86]}
+
+
+def _two_readings(tmp_path, far_walls):
+    """contact_radius far from the paper (periodic), overlap near it: their campaign files in ``tmp_path``."""
+    far = {"periodic": [0.70, 0.72, 0.73], "walls": far_walls}
     _campaign("contact_radius", far, ["dilates", "flows", "flows"], [5, 6, 7]).to_netcdf(
         tmp_path / "model_form_contact_radius.nc")
-    _campaign("overlap", near, ["dilates", "qss_then_dilation", "flows"], [9, 10, -1]).to_netcdf(
+    _campaign("overlap", NEAR, ["dilates", "qss_then_dilation", "flows"], [9, 10, -1]).to_netcdf(
         tmp_path / "model_form_overlap.nc")
+
+
+def test_rows_distances_and_the_closest_row(tmp_path):
+    _two_readings(tmp_path, [0.80, 0.85, 0.86])
     ds = study.load(tmp_path)
     assert list(ds["lever_arm"].values) == ["contact_radius", "overlap"]
-    checks = xr.Dataset({"group": ("run", np.array(["paper_walls"] * 9, object)),
-                         "lever_arm": ("run", np.array(["overlap"] * 9, object)),
-                         "sample": ("run", np.array(["UC1", "UC2", "UC3"] * 3, object)),
-                         "void_ratio": ("run", np.array([0.75, 0.79, 0.80] * 3))})
+    checks = _paper_walls("overlap", [0.75, 0.79, 0.80], 3)
     rows = study.rows(ds, checks)
     by = {(r["boundary"], r["lever_arm"]): r for r in rows}
     assert len(rows) == 6 and [r["run"] for r in rows] == [True] * 4 + [False] * 2   # length: no file
@@ -60,10 +73,9 @@ def test_rows_distances_and_the_closest_row(tmp_path):
 def test_a_campaign_of_the_monotonic_tests_only_gives_a_row_without_n_l(tmp_path):
     """A reading whose monotonic tests ran first (no UC1-cyclic column yet) still gives its e,
     responses and distance; N_L is missing, not zero."""
-    near = {"periodic": [0.746, 0.782, 0.793], "walls": [0.80, 0.85, 0.86]}
-    _campaign("contact_radius", near, ["dilates", "flows", "flows"], [5, 6, 7]).to_netcdf(
+    _campaign("contact_radius", NEAR, ["dilates", "flows", "flows"], [5, 6, 7]).to_netcdf(
         tmp_path / "model_form_contact_radius.nc")
-    _campaign("length", near, ["dilates", "qss_then_dilation", "flows"], [9, 9, 9]).sel(
+    _campaign("length", NEAR, ["dilates", "qss_then_dilation", "flows"], [9, 9, 9]).sel(
         test=["UC1", "UC2", "UC3"]).to_netcdf(tmp_path / "model_form_length.nc")
     rows = {(r["boundary"], r["lever_arm"]): r for r in study.rows(study.load(tmp_path))}
     ln = rows[("periodic", "length")]
@@ -72,15 +84,41 @@ def test_a_campaign_of_the_monotonic_tests_only_gives_a_row_without_n_l(tmp_path
     assert rows[("periodic", "contact_radius")]["n_l_within"] == (1, 3)     # 7 is within 9 ± 2
     assert "– – –" in [t[7] for t in study.table_rows(list(rows.values()))]
     # a walled row with one paper-scale seed shows its distance but is not ranked
-    checks = xr.Dataset({"group": ("run", np.array(["paper_walls"] * 3, object)),
-                         "lever_arm": ("run", np.array(["length"] * 3, object)),
-                         "sample": ("run", np.array(["UC1", "UC2", "UC3"], object)),
-                         "void_ratio": ("run", np.array([0.745, 0.783, 0.792]))})
+    checks = _paper_walls("length", [0.745, 0.783, 0.792], 1)
     srows = study.rows(study.load(tmp_path), checks)
     w = next(r for r in srows if (r["boundary"], r["lever_arm"]) == ("walls", "length"))
     assert w["paper_scale_seeds"] == 1 and np.isclose(w["distance"], 0.0)
     assert study.closest(srows)["lever_arm"] != "length" or study.closest(srows)["boundary"] != "walls"
     assert "0.000 (paper, 1 seed: not ranked)" in [t[8] for t in study.table_rows(srows)]
+
+
+def test_counts_runner_up_and_the_other_observables(tmp_path):
+    """What the model chapter says beside the table comes from these functions, on hand-made rows."""
+    _two_readings(tmp_path, [0.76, 0.80, 0.81])
+    mid = {"periodic": [0.736, 0.772, 0.783], "walls": [0.78, 0.84, 0.87]}
+    _campaign("length", mid, ["dilates", "qss_then_dilation", "dilates"], [8, 9, 30]).sel(
+        test=["UC1", "UC2", "UC3"]).to_netcdf(tmp_path / "model_form_length.nc")
+    checks = _paper_walls("overlap", [0.75, 0.79, 0.80], 3)
+    rows = study.rows(study.load(tmp_path), checks)
+    by = {study.name(r): r for r in rows}
+    assert study.counts(rows) == (6, 4)                 # the length campaign has no UC1-cyclic
+    assert study.closest(rows) is by["periodic / overlap"]
+    assert study.runner_up(rows) is by["walls / overlap"]                      # 0.0067 < periodic / length 0.01
+    assert study.runner_up([by["periodic / overlap"]]) is None
+    # N_L within 9 ± 2 in most seeds: overlap (9, 10 of 3 seeds, the third never liquefies)
+    assert [study.name(r) for r in study.best_on_n_l(rows)] == ["periodic / overlap", "walls / overlap"]
+    assert [study.name(r) for r in study.best_on_responses(rows)] == ["periodic / overlap", "walls / overlap"]
+    # walled rows not ranked, against a walled best row: per-sample quick-scale Δe
+    best = by["walls / overlap"]
+    other = study.unranked_walls(rows, best)
+    assert [study.name(r) for r, _ in other] == ["walls / contact_radius", "walls / length"]
+    d = study.quick_scale_delta(by["walls / contact_radius"], best)
+    assert np.allclose(d, [-0.04, -0.05, -0.05])
+    note = study.unranked_walls_note(rows, best)
+    assert "walls / contact_radius: denser than the chosen row at quick scale (Δe -0.040 / -0.050 / -0.050)" in note
+    assert "walls / length: not denser in every sample" in note                # +0.01 in UC3
+    assert study.unranked_walls(rows, by["periodic / overlap"]) == []          # a periodic best: not comparable
+    assert study.unranked_walls_note(rows, None) == "none"
 
 
 def test_the_default_configuration_is_the_closest_row_of_the_committed_study():

@@ -75,12 +75,30 @@ RESPONSES = ("dilates", "qss_then_dilation", "softens", "flows")
 """Response types of a monotonic test (:func:`liqdem.calibration.classify`), in the order of the
 ``response`` variable's flag values: dilative; quasi-steady state then dilation; softening without
 flow; flow to p' ≈ 0 (static liquefaction)."""
+
 COORD_ATTRS = {"test": ("", "test id"), "seed": ("1", "seed of the random cloud"),
                "scale": ("", "sample scale"), "q_amp_kpa": ("kPa", "cyclic deviator amplitude (CSR x 2 p0)"),
                "mu_prep": ("1", "friction during the compression to 20 kPa"),
                "boundary": ("", "specimen boundary (periodic or walls)"),
                "lever_arm": ("", "reading of the rolling lever arm"),
                "dt_fraction": ("1", "time step as a fraction of the stable step of the stiffest mode")}
+
+
+def response_code(history) -> int:
+    """Index into :data:`RESPONSES` of a monotonic history's response (−1 for another protocol)."""
+    from .calibration import classify
+    if history.attrs.get("protocol") != "monotonic":
+        return -1
+    return RESPONSES.index(classify(history["q"].values, history["p"].values,
+                                    history["axial_strain"].values)["classification"])
+
+
+def response_attrs() -> dict:
+    """CF attributes of a ``response`` variable: int8 codes into :data:`RESPONSES`, −1 where there is none."""
+    import numpy as np
+    return {"units": "1", "long_name": "type of the undrained monotonic response (liqdem.calibration.classify)",
+            "flag_values": np.arange(len(RESPONSES), dtype=np.int8), "flag_meanings": " ".join(RESPONSES),
+            "_FillValue": np.int8(-1)}
 
 
 @dataclass
@@ -407,7 +425,6 @@ def combine(spec: Spec, failed=frozenset(), missing=frozenset()):
     ``missing`` count as missing whatever their folder holds (e.g. a file of another configuration)."""
     import numpy as np, xarray as xr  # noqa: E401
     from .api import summary
-    from .calibration import classify
     from .schema import open_checked
     dims = list(spec.grid) or ["test"]
     coords = {n: list(spec.grid.get(n, (GRID_DEFAULTS[n],))) for n in dims}
@@ -430,9 +447,7 @@ def combine(spec: Spec, failed=frozenset(), missing=frozenset()):
             if s.get(v) is not None:
                 data[v][idx] = float(s[v])
         end[idx] = str(s.get("end_reason", ""))
-        if ds.attrs.get("protocol") == "monotonic":
-            response[idx] = RESPONSES.index(classify(ds["q"].values, ds["p"].values,
-                                                     ds["axial_strain"].values)["classification"])
+        response[idx] = response_code(ds)
         status[idx] = 0
     out = xr.Dataset(coords={n: (n, np.array(coords[n], dtype=object if n in ("test", "scale") else None))
                              for n in dims})
@@ -443,10 +458,7 @@ def combine(spec: Spec, failed=frozenset(), missing=frozenset()):
     out["status"] = (dims, status, {"units": "1", "long_name": "case status", "flag_values": np.array([0, 1, 2], np.int8),
                                      "flag_meanings": "done failed missing"})
     out["end_reason"] = (dims, end, {"long_name": "why the test ended"})
-    out["response"] = (dims, response, {
-        "units": "1", "long_name": "type of the undrained monotonic response (liqdem.calibration.classify)",
-        "flag_values": np.arange(len(RESPONSES), dtype=np.int8), "flag_meanings": " ".join(RESPONSES),
-        "_FillValue": np.int8(-1)})
+    out["response"] = (dims, response, response_attrs())
     from .ncio import provenance
     out.attrs.update({"kind": "campaign", "title": f"liqdem campaign {spec.name}", "Conventions": "CF-1.8",
                       "campaign_spec": json.dumps({"name": spec.name, "grid": {k: list(v) for k, v in spec.grid.items()},

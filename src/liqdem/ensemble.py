@@ -189,8 +189,7 @@ def csr_curve(csr_spec, robustness_spec) -> xr.Dataset:
 def size_check(size_ci_spec, robustness_spec, paper_dir) -> xr.Dataset:
     """UC1, UC2 and UC3 at ci, quick and paper scale: curves, void ratios (global and, with walls,
     interior), response types and the claims about each test."""
-    from .calibration import classify
-    from .campaign import RESPONSES
+    from .campaign import response_attrs, response_code
     files = {}
     for spec in (size_ci_spec, robustness_spec):
         for (t, s, sc, _), f in case_files(spec).items():
@@ -225,8 +224,7 @@ def size_check(size_ci_spec, robustness_spec, paper_dir) -> xr.Dataset:
             e_in[a, b, c] = float(h["void_ratio_interior"].values[0])
         wall[a, b, c] = float(h.attrs.get("test_wall_s", np.nan))
         prep_wall[a, b, c] = float(h.attrs.get("preparation_wall_s", np.nan))
-        response[a, b, c] = RESPONSES.index(classify(h["q"].values, h["p"].values,
-                                                     h["axial_strain"].values)["classification"])
+        response[a, b, c] = response_code(h)
         npart[b] = int(h.attrs["n_particles"])
         for k, cid in enumerate(SIZE_CLAIMS):
             if claims.get(cid).tests == (t,):
@@ -234,10 +232,7 @@ def size_check(size_ci_spec, robustness_spec, paper_dir) -> xr.Dataset:
     data["void_ratio_before_shear"] = (("size_test", "scale", "seed"), e0, {"units": "1", "long_name": "void ratio before shear"})
     data["void_ratio_interior_before_shear"] = (("size_test", "scale", "seed"), e_in, {
         "units": "1", "long_name": "void ratio of the interior region before shear (walls; NaN for a periodic cell)"})
-    data["response"] = (("size_test", "scale", "seed"), response, {
-        "units": "1", "long_name": "type of the undrained monotonic response (liqdem.calibration.classify)",
-        "flag_values": np.arange(len(RESPONSES), dtype=np.int8), "flag_meanings": " ".join(RESPONSES),
-        "_FillValue": np.int8(-1)})
+    data["response"] = (("size_test", "scale", "seed"), response, response_attrs())
     data["test_wall_s"] = (("size_test", "scale", "seed"), wall, {
         "units": "s", "long_name": "wall time of the test (its preparation not included)"})
     data["preparation_wall_s"] = (("size_test", "scale", "seed"), prep_wall, {

@@ -75,7 +75,9 @@ def row_summary(ds, boundary: str, lever_arm: str, paper_walls: dict) -> dict:
         codes = (np.where(done[i], r["response"].values[i].astype(float), np.nan) if "response" in r
                  else np.full(len(seeds), np.nan))
         out[f"response_{s}"] = [RESPONSES[int(c)] if np.isfinite(c) and c >= 0 else None for c in codes]
-    if "UC1-cyclic" in tests:            # a partial campaign (its monotonic tests first) has no cyclic column
+    # no UC1-cyclic column only when no reading of the joined file has run it (the outer join in
+    # :func:`load` gives a reading without it NaN status, so done is False there)
+    if "UC1-cyclic" in tests:
         i = tests.index("UC1-cyclic")
         out["n_l"] = np.where(done[i], r["initial_liquefaction_cycle"].values[i], np.nan)
     else:
@@ -137,6 +139,68 @@ def closest(study_rows: list[dict]) -> dict | None:
     """The :func:`ranked` row with the smallest distance to the paper's void ratios; None if there is none."""
     ok = [r for r in study_rows if ranked(r)]
     return min(ok, key=lambda r: r["distance"]) if ok else None
+
+
+def name(r: dict) -> str:
+    """'walls / contact_radius'."""
+    return f"{r['boundary']} / {r['lever_arm']}"
+
+
+def _seeds_with(r: dict, key: str) -> int:
+    return int(np.isfinite(np.asarray(r[key], float)).sum())
+
+
+def counts(study_rows: list[dict]) -> tuple[int, int]:
+    """(rows whose three samples ran for ≥ 3 seeds, of those the rows whose UC1-cyclic ran for ≥ 3 seeds)."""
+    done = [r for r in study_rows if r["run"] and min(_seeds_with(r, f"e_{s}") for s in SAMPLES) >= 3]
+    return len(done), sum(1 for r in done if _seeds_with(r, "n_l") >= 3)
+
+
+def runner_up(study_rows: list[dict]) -> dict | None:
+    """The :func:`ranked` row second closest to the paper; None if fewer than two rows are ranked."""
+    ok = sorted((r for r in study_rows if ranked(r)), key=lambda r: r["distance"])
+    return ok[1] if len(ok) > 1 else None
+
+
+def quick_scale_delta(r: dict, ref: dict) -> np.ndarray | None:
+    """Mean quick-scale e of ``r`` minus that of ``ref``, per sample (shape (3,)); None where a sample
+    of ``r`` has not run.  How a walled row without paper-scale samples compares with a ranked one."""
+    if not r["run"] or min(_seeds_with(r, f"e_{s}") for s in SAMPLES) == 0:
+        return None
+    return np.array([np.nanmean(r[f"e_{s}"]) - np.nanmean(ref[f"e_{s}"]) for s in SAMPLES])
+
+
+def unranked_walls(study_rows: list[dict], best: dict | None) -> list[tuple[dict, np.ndarray | None]]:
+    """The walled rows that are not ranked yet, each with :func:`quick_scale_delta` against ``best``
+    (only when ``best`` is a walled row: a periodic one is not comparable at quick scale)."""
+    if best is None or best["boundary"] != "walls":
+        return []
+    return [(r, quick_scale_delta(r, best)) for r in study_rows
+            if r["boundary"] == "walls" and r is not best and not ranked(r)]
+
+
+def unranked_walls_note(study_rows: list[dict], best: dict | None) -> str:
+    """The model chapter's sentence on :func:`unranked_walls` ('none' if there are none)."""
+    notes = []
+    for r, d in unranked_walls(study_rows, best):
+        if d is None:
+            notes.append(f"{name(r)}: not run yet")
+        else:
+            notes.append(f"{name(r)}: " + ("denser" if (d < 0).all() else "not denser in every sample")
+                         + " than the chosen row at quick scale (Δe " + " / ".join(f"{x:+.3f}" for x in d) + ")")
+    return "; ".join(notes) or "none"
+
+
+def best_on_n_l(study_rows: list[dict]) -> list[dict]:
+    """The rows whose UC1-cyclic liquefies within the paper's N_L ± 2 in most of their seeds."""
+    return [r for r in study_rows if r["run"] and r["n_l_within"][1] and 2 * r["n_l_within"][0] > r["n_l_within"][1]]
+
+
+def best_on_responses(study_rows: list[dict]) -> list[dict]:
+    """The rows with the most monotonic responses as the paper's (D / Q / F), ties all kept."""
+    top = max((r["response_matches"][0] for r in study_rows if r["run"] and r["response_matches"][1]), default=None)
+    return [] if top is None else [r for r in study_rows
+                                   if r["run"] and r["response_matches"][1] and r["response_matches"][0] == top]
 
 
 def _fmt_e(v) -> str:
