@@ -68,6 +68,30 @@ def test_campaign_runs_fails_one_resumes_and_combines(tmp_path):
     assert np.array_equal(part["q_peak"].sel(seed=[1, 2]).values, ds["q_peak"].values, equal_nan=True)
 
 
+def test_only_runs_a_selection_and_keeps_the_rest(tmp_path, capsys):
+    """--only runs part of the grid; the other points keep what they have (an earlier failure stays in
+    failures.json) or are missing; a selection outside the grid is refused with the allowed values."""
+    from liqdem.campaign import parse_selection
+    spec_file = tmp_path / "c.yaml"
+    spec_file.write_text(SPEC)
+    spec = load_spec(spec_file)
+    assert parse_selection(spec, ["seed=2", "mu_prep=0.143,-1"]) == {"seed": (2,), "mu_prep": (0.143, -1.0)}
+    for bad, words in ((["seed=3"], ["--only seed=3", "1, 2"]), (["boundary=walls"], ["not a grid name", "test, seed"]),
+                       (["seed"], ["NAME=VALUE"])):
+        with pytest.raises(ParameterError) as e:
+            parse_selection(spec, bad)
+        assert all(w in str(e.value) for w in words), str(e.value)
+    assert main(["campaign", str(spec_file), "--only", "mu_prep=0.5", "--quiet"]) == 2
+    assert "0.143, -1.0" in capsys.readouterr().err
+    r = run_campaign(spec_file, workers=1, quiet=True, only=["mu_prep=-1"])     # fails at configuration
+    assert (r["run"], r["failed"], r["missing"]) == (0, 2, 2)
+    r = run_campaign(spec_file, workers=1, quiet=True, only=["seed=2", "mu_prep=0.143"])
+    assert (r["run"], r["skipped"], r["failed"], r["missing"]) == (1, 0, 0, 1)
+    assert len(json.loads((tmp_path / "out" / "failures.json").read_text())) == 2   # kept from the first run
+    st = xr.load_dataset(r["dataset"])["status"].sel(test="UC1", scale="ci")
+    assert st.sel(mu_prep=0.143).values.tolist() == [2, 0] and st.sel(mu_prep=-1.0).values.tolist() == [1, 1]
+
+
 def test_spec_errors_name_the_field(tmp_path):
     base = {"name": "x", "out": "o", "grid": {"seed": [1]}}
     for bad, field in [({"grid": {"seeds": [1]}}, "grid.seeds"), ({"grid": {"test": ["UC9"]}}, "grid.test"),

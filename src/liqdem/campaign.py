@@ -1,24 +1,6 @@
 """Campaigns: a grid of cases run as independent tasks on ``dask.distributed``.
 
-A SPEC file (YAML or TOML) names the grid::
-
-    name: uc1_seeds            # the combined file is OUT/<name>.nc
-    out: runs/uc1_seeds        # relative paths are relative to the SPEC file's directory
-    grid:                      # any of: test, seed, scale, q_amp_kpa, mu_prep, boundary, lever_arm,
-                               # dt_fraction (lists)
-      test: [UC1]
-      seed: [1, 2, 3]
-      scale: [ci]
-      mu_prep: [0.12, 0.14]
-    overrides:                 # optional, fixed for every case:
-      axial_strain_max: 0.05   # max_cycles, axial_strain_max, n_particles, p0_kpa, lever_arm, boundary,
-                               # mu_prep_source, initial_solid_fraction, wall_friction,
-                               # cyclic_inertial_number (UC1-cyclic only: its cap on I)
-
-Unlisted grid names take one value: test UC1, seed 1, scale quick, and the preset's q amplitude
-and mu_prep (those two are then not dimensions).  ``max_cycles`` applies to UC1-cyclic only and
-``axial_strain_max`` to the monotonic tests only; ``q_amp_kpa`` may only be gridded when every
-gridded test is UC1-cyclic.
+The grid is a SPEC file (YAML or TOML; its fields and checks: :mod:`liqdem.campaign_spec`).
 
 Samples are prepared once per distinct preparation (seed, scale, sample, mu_prep, ...) as tasks of
 their own, in ``OUT/samples/`` or in the folder named by an optional top-level ``samples:`` field
@@ -43,21 +25,14 @@ from __future__ import annotations
 
 import json
 import logging
-import math
 import os
-import re
 import time
-from dataclasses import dataclass, field
-from itertools import product
 from pathlib import Path
 
+from .campaign_spec import (GRID_DEFAULTS, GRID_NAMES, OVERRIDES, Spec, case_kwargs,  # noqa: F401 - public
+                            load_spec, parse_selection, parse_spec, selected)
 from .params import ParameterError
 
-GRID_NAMES = ("test", "seed", "scale", "q_amp_kpa", "mu_prep", "boundary", "lever_arm", "dt_fraction")
-GRID_DEFAULTS = {"test": "UC1", "seed": 1, "scale": "quick", "q_amp_kpa": None, "mu_prep": None,
-                 "boundary": None, "lever_arm": None, "dt_fraction": None}
-OVERRIDES = ("max_cycles", "axial_strain_max", "n_particles", "p0_kpa", "lever_arm", "boundary",
-             "mu_prep_source", "initial_solid_fraction", "wall_friction", "cyclic_inertial_number")
 SUMMARY_VARS = {  # name: (units, long_name)
     "void_ratio_before_shear": ("1", "void ratio before shear (e0)"),
     "void_ratio_interior_before_shear": ("1", "void ratio of the interior region before shear (walls only)"),
@@ -99,165 +74,6 @@ def response_attrs() -> dict:
     return {"units": "1", "long_name": "type of the undrained monotonic response (liqdem.calibration.classify)",
             "flag_values": np.arange(len(RESPONSES), dtype=np.int8), "flag_meanings": " ".join(RESPONSES),
             "_FillValue": np.int8(-1)}
-
-
-@dataclass
-class Spec:
-    name: str
-    out: Path
-    grid: dict = field(default_factory=dict)  # gridded names -> tuple of values, GRID_NAMES order
-    overrides: dict = field(default_factory=dict)
-    samples: Path | None = None  # shared sample folder; None = out/samples
-
-    @property
-    def samples_dir(self) -> Path:
-        return self.samples if self.samples is not None else self.out / "samples"
-
-    def cases(self) -> list[dict]:
-        """Every grid point as a dict of all grid names (defaults filled in)."""
-        names = list(self.grid)
-        out = []
-        for values in product(*(self.grid[n] for n in names)):
-            pt = dict(GRID_DEFAULTS)
-            pt.update(zip(names, values))
-            out.append(pt)
-        return out
-
-    def key(self, pt: dict) -> str:
-        """Filesystem-safe directory name of a grid point (from its gridded values)."""
-        parts = [f"{n}={pt[n]}" for n in (self.grid or {"test": 0})]
-        return re.sub(r"[^A-Za-z0-9._=+-]", "_", "__".join(parts))
-
-
-def _err(field_, msg):
-    raise ParameterError(f"campaign spec: {field_}: {msg}")
-
-
-def _check_choice(where, name, v):
-    from .kernels.contact_law import LEVER_ARMS
-    from .presets import MU_PREP_SOURCES
-    from .protocols.preparation import BOUNDARIES
-    allowed = {"lever_arm": LEVER_ARMS, "boundary": BOUNDARIES, "mu_prep_source": MU_PREP_SOURCES}[name]
-    if v not in allowed:
-        _err(where, f"{v!r} is not one of {', '.join(allowed)}")
-
-
-def _check_value(name, v):
-    from .presets import SCALES, TESTS
-    if name == "test":
-        if v not in TESTS:
-            _err("grid.test", f"{v!r} is not one of {', '.join(TESTS)}")
-    elif name == "scale":
-        if v not in SCALES:
-            _err("grid.scale", f"{v!r} is not one of {', '.join(SCALES)}")
-    elif name == "seed":
-        if isinstance(v, bool) or not isinstance(v, int):
-            _err("grid.seed", f"{v!r} is not an integer")
-    elif name in ("boundary", "lever_arm"):
-        _check_choice(f"grid.{name}", name, v)
-        return v
-    elif isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-        _err(f"grid.{name}", f"{v!r} is not a finite number")
-    if name == "dt_fraction" and not 0 < v <= 1:
-        _err("grid.dt_fraction", f"{v!r} must be in (0, 1]")
-    return float(v) if name in ("q_amp_kpa", "mu_prep", "dt_fraction") else v
-
-
-def parse_spec(d: dict, base: Path | str = ".") -> Spec:
-    """Validate a spec mapping; relative ``out`` is taken relative to ``base``."""
-    if not isinstance(d, dict):
-        _err("(top level)", "must be a mapping with name, out and grid")
-    unknown = set(d) - {"name", "out", "grid", "overrides", "samples"}
-    if unknown:
-        _err(", ".join(sorted(unknown)), "unknown field(s); allowed: name, out, grid, overrides, samples")
-    name = d.get("name")
-    if not isinstance(name, str) or not re.fullmatch(r"[A-Za-z0-9._-]+", name):
-        _err("name", f"{name!r} must be a non-empty string of letters, digits, '.', '_' or '-'")
-    if not isinstance(d.get("out"), str) or not d["out"]:
-        _err("out", "must be a directory path (string)")
-    out = Path(d["out"])
-    out = out if out.is_absolute() else Path(base) / out
-    samples = d.get("samples")
-    if samples is not None:
-        if not isinstance(samples, str) or not samples:
-            _err("samples", "must be a directory path (string)")
-        samples = Path(samples) if Path(samples).is_absolute() else Path(base) / samples
-    grid_in = d.get("grid")
-    if not isinstance(grid_in, dict) or not grid_in:
-        _err("grid", f"must be a non-empty mapping of any of {', '.join(GRID_NAMES)} to lists")
-    bad = set(grid_in) - set(GRID_NAMES)
-    if bad:
-        _err(f"grid.{sorted(bad)[0]}", f"unknown grid name; allowed: {', '.join(GRID_NAMES)}")
-    grid = {}
-    for n in (n for n in GRID_NAMES if n in grid_in):
-        vals = grid_in[n] if isinstance(grid_in[n], list) else [grid_in[n]]
-        _ = vals or _err(f"grid.{n}", "is an empty list")
-        vals = tuple(_check_value(n, v) for v in vals)
-        _ = len(set(vals)) == len(vals) or _err(f"grid.{n}", f"has repeated values {list(vals)}")
-        grid[n] = vals
-    if "q_amp_kpa" in grid and any(t != "UC1-cyclic" for t in grid.get("test", (GRID_DEFAULTS["test"],))):
-        _err("grid.q_amp_kpa", "applies to UC1-cyclic only; set grid.test to [UC1-cyclic]")
-    ov = d.get("overrides") or {}
-    _ = isinstance(ov, dict) or _err("overrides", "must be a mapping")
-    for k, v in ov.items():
-        if k not in OVERRIDES:
-            _err(f"overrides.{k}", f"unknown; allowed: {', '.join(OVERRIDES)}")
-        if k in grid:
-            _err(f"overrides.{k}", "is also in the grid; give it in one place")
-        if k in ("lever_arm", "boundary", "mu_prep_source"):
-            _check_choice(f"overrides.{k}", k, v)
-        elif k == "wall_friction":
-            if isinstance(v, bool) or not isinstance(v, (int, float)) or not 0 <= v < math.inf:
-                _err("overrides.wall_friction", f"{v!r} must be a finite number >= 0")
-        elif k == "initial_solid_fraction":
-            if isinstance(v, bool) or not isinstance(v, (int, float)) or not 0 < v <= 0.62:
-                _err("overrides.initial_solid_fraction", f"{v!r} must be in (0, 0.62]")
-        elif k == "cyclic_inertial_number":
-            if isinstance(v, bool) or not isinstance(v, (int, float)) or not 0 < v <= 0.1:
-                _err("overrides.cyclic_inertial_number", f"{v!r} must be in (0, 0.1]")
-        elif k in ("max_cycles", "n_particles"):
-            if isinstance(v, bool) or not isinstance(v, int) or v < 1:
-                _err(f"overrides.{k}", f"{v!r} must be an integer >= 1")
-        elif isinstance(v, bool) or not isinstance(v, (int, float)) or not 0 < v < math.inf:
-            _err(f"overrides.{k}", f"{v!r} must be a finite number > 0")
-    return Spec(name=name, out=out, grid=grid, overrides=dict(ov), samples=samples)
-
-
-def load_spec(path) -> Spec:
-    """Read a YAML (``.yaml``/``.yml``) or TOML (``.toml``) spec file."""
-    path = Path(path)
-    text = path.read_text()
-    try:
-        if path.suffix == ".toml":
-            import tomllib
-            d = tomllib.loads(text)
-        else:
-            import yaml
-            d = yaml.safe_load(text)
-    except Exception as exc:  # noqa: BLE001 - a syntax error in the user's file
-        raise ParameterError(f"campaign spec {path}: cannot be parsed: {exc}") from None
-    return parse_spec(d, base=path.parent)
-
-
-def case_kwargs(pt: dict, overrides: dict) -> dict:
-    """Arguments of :func:`liqdem.presets.case` for one grid point (SI units)."""
-    cyclic = pt["test"] == "UC1-cyclic"
-    kw = {"test_id": pt["test"], "scale": pt["scale"], "seed": pt["seed"]}
-    if pt["mu_prep"] is not None:
-        kw["mu_prep"] = pt["mu_prep"]
-    if pt["q_amp_kpa"] is not None:
-        kw["q_amp"] = pt["q_amp_kpa"] * 1e3
-    for k in ("boundary", "lever_arm", "dt_fraction"):
-        if pt.get(k) is not None:
-            kw[k] = pt[k]
-    for k, v in overrides.items():
-        if k == "p0_kpa":
-            kw["p0"] = v * 1e3
-        elif (k in ("max_cycles", "cyclic_inertial_number") and not cyclic) or (k == "axial_strain_max" and cyclic):
-            continue
-        else:
-            kw[k] = v
-    return kw
 
 
 def is_done(case_dir: Path, kw: dict) -> bool:
@@ -324,11 +140,14 @@ def _client(scheduler, workers):
 
 
 def run_campaign(spec: Spec | str | os.PathLike, *, scheduler: str | None = None, workers: int = 2,
-                 quiet: bool = False, combine_only: bool = False) -> dict:
+                 quiet: bool = False, combine_only: bool = False, only=None) -> dict:
     """Run (or resume) a campaign and write the combined Dataset.
 
     ``combine_only``: run nothing, only combine the cases finished so far (the others get status
     "missing"), e.g. to use part of a long campaign while the rest waits for another session.
+    ``only``: run only the grid points in this selection (``["test=UC3", "seed=1,2"]`` or
+    {name: values}, see :func:`parse_selection`); the others are kept as they are (finished ones in the
+    combined file, failures of an earlier run in failures.json) or count as missing.
     Returns ``{"total", "run", "skipped", "failed", "missing", "failures": [{key, error, ...}], "dataset": path}``.
     """
     from .preflight import check_output_dir, check_scheduler
@@ -341,19 +160,23 @@ def run_campaign(spec: Spec | str | os.PathLike, *, scheduler: str | None = None
         check_scheduler(scheduler)
     out = Path(spec.out)
     (out / "cases").mkdir(parents=True, exist_ok=True)
+    selection = only if isinstance(only, dict) else parse_selection(spec, only)
     points = {spec.key(pt): pt for pt in spec.cases()}
-    todo, skipped = {}, 0
+    todo, skipped, left_out = {}, 0, set()
     for key, pt in points.items():
         kw = case_kwargs(pt, spec.overrides)
         if is_done(out / "cases" / key, kw):
             skipped += 1
-        else:
+        elif selected(pt, selection):
             todo[key] = kw
+        else:
+            left_out.add(key)
+    kept = _earlier_failures(out, left_out)     # failures of points this selection leaves out
     failures, ran = [], 0
     if combine_only:
         ds_path = out / f"{spec.name}.nc"
-        combine(spec, missing=set(todo)).pipe(_write_nc, ds_path)
-        return {"total": len(points), "run": 0, "skipped": skipped, "failed": 0, "missing": len(todo),
+        combine(spec, missing=set(todo) | left_out).pipe(_write_nc, ds_path)
+        return {"total": len(points), "run": 0, "skipped": skipped, "failed": 0, "missing": len(todo) + len(left_out),
                 "failures": [], "dataset": ds_path}
     # one preparation task per distinct sample; a case that cannot even be configured fails here
     from .api import check_case, shared_sample_path
@@ -371,7 +194,7 @@ def run_campaign(spec: Spec | str | os.PathLike, *, scheduler: str | None = None
     if not quiet:
         import sys
         from tqdm import tqdm
-        bar = tqdm(total=len(points), initial=skipped + len(failures), desc=f"campaign {spec.name}",
+        bar = tqdm(total=len(points) - len(left_out), initial=skipped + len(failures), desc=f"campaign {spec.name}",
                    unit="case", dynamic_ncols=True, file=sys.stderr)
     if todo:
         client, cluster = _client(scheduler, workers)
@@ -413,11 +236,23 @@ def run_campaign(spec: Spec | str | os.PathLike, *, scheduler: str | None = None
     if bar is not None:
         bar.close()
     failures.sort(key=lambda f: f["key"])
-    _write_json(out / "failures.json", failures)
+    _write_json(out / "failures.json", sorted(failures + kept, key=lambda f: f["key"]))
     ds_path = out / f"{spec.name}.nc"
-    combine(spec, failed={f["key"] for f in failures}).pipe(_write_nc, ds_path)
-    return {"total": len(points), "run": ran, "skipped": skipped, "failed": len(failures), "missing": 0,
-            "failures": failures, "dataset": ds_path}
+    failed = {f["key"] for f in failures + kept}
+    combine(spec, failed=failed, missing=left_out - failed).pipe(_write_nc, ds_path)
+    return {"total": len(points), "run": ran, "skipped": skipped, "failed": len(failures),
+            "missing": len(left_out - failed), "failures": failures, "dataset": ds_path}
+
+
+def _earlier_failures(out: Path, keys: set) -> list[dict]:
+    """The entries of an earlier failures.json for ``keys`` (points a selection leaves out)."""
+    f = out / "failures.json"
+    if not keys or not f.is_file():
+        return []
+    try:
+        return [x for x in json.loads(f.read_text()) if x.get("key") in keys]
+    except (ValueError, AttributeError):
+        return []
 
 
 def combine(spec: Spec, failed=frozenset(), missing=frozenset()):

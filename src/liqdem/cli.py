@@ -187,6 +187,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--combine-only", action="store_true",
                    help="run nothing: write OUT/<name>.nc from the cases finished so far (the others marked "
                         "missing), e.g. to use part of a campaign that another session will finish")
+    p.add_argument("--only", action="append", default=[], metavar="NAME=VALUE[,VALUE...]",
+                   help="run only the grid points with these values of the grid name NAME (repeatable: "
+                        "--only test=UC1,UC3 --only seed=1); the others stay as they are (finished ones are "
+                        "combined, the rest marked missing), e.g. the monotonic tests of a study first")
     p = sub.add_parser("params", help="list the parameters: default, unit, allowed values, meaning",
                        description="The declared parameters (liqdem.paramspec) of the paper's Table 1, the "
                                    "material, the time integration and the protocols: default (the value a "
@@ -416,7 +420,7 @@ def _cmd_campaign(args):
     if isinstance(args.workers, bool) or not 1 <= args.workers <= 1024:
         raise ParameterError(f"--workers = {args.workers} must be an integer in [1, 1024]")
     r = run_campaign(args.spec, scheduler=args.scheduler, workers=args.workers, quiet=args.quiet,
-                     combine_only=args.combine_only)
+                     combine_only=args.combine_only, only=args.only)
     print(f"campaign: {r['total']} cases, {r['run']} run, {r['skipped']} skipped (done before), "
           f"{r['failed']} failed" + (f", {r['missing']} not run yet" if r["missing"] else "") + f" -> {r['dataset']}")
     for f in r["failures"]:
