@@ -1,0 +1,125 @@
+"""Time-step convergence: does a larger step than the default change what the tests show?
+
+Input: the combined file of ``book/campaigns/dt_convergence.yaml`` (kind ``campaign``; dimensions
+test × seed × scale × dt_fraction), UC3 and UC1-cyclic at quick scale in the default configuration
+with the automatic step at a fraction f of the stable step of the stiffest mode (today f = 0.2,
+:class:`liqdem.params.Integration`).  The step enters the preparation too, so each f has its own
+samples: a comparison between factors is one between seed ensembles, not between identical packings.
+
+Observables per factor and seed: the void ratio of the UC3 sample and of the UC1 sample (the cyclic
+test's) before shear, the response type of UC3 (:data:`liqdem.campaign.RESPONSES`), N_L of
+UC1-cyclic (−1: none within the cycle limit).  A factor is called safe when, against the reference
+factor, (1) each mean shifts by no more than the seed standard deviation of the reference (the seed
+scatter: a shift smaller than that cannot be told from another draw of the packing) and (2) the
+number of seeds with each UC3 response differs by at most one.  The number of steps scales as 1/f by
+construction (the automatic step), so a safe f is time to solution for free.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .campaign import RESPONSES
+
+REFERENCE = 0.2
+"""The factor of today's default (:class:`liqdem.params.Integration` ``dt_fraction``)."""
+OBSERVABLES = ("e_UC3", "e_UC1", "n_l")
+
+
+def rows(ds) -> list[dict]:
+    """One dict per ``dt_fraction`` of the campaign Dataset ``ds``: ``dt_fraction``, ``seeds``, and per
+    seed (arrays of shape (n_seeds,), NaN / None where a case is not done) ``e_UC3``, ``e_UC1``, ``n_l``
+    and ``response_UC3``."""
+    d = ds.sel(scale=ds["scale"].values[0]) if "scale" in ds.dims else ds
+    seeds = [int(s) for s in d["seed"].values]
+    out = []
+    for f in d["dt_fraction"].values:
+        r = d.sel(dt_fraction=f)
+        done = r["status"].values == 0                                   # (test, seed)
+        tests = list(r["test"].values)
+        row = {"dt_fraction": float(f), "seeds": seeds}
+        u3 = tests.index("UC3")
+        cy = tests.index("UC1-cyclic")
+        row["e_UC3"] = np.where(done[u3], r["void_ratio_before_shear"].values[u3], np.nan)
+        row["e_UC1"] = np.where(done[cy], r["void_ratio_before_shear"].values[cy], np.nan)
+        nl = np.where(done[cy], r["initial_liquefaction_cycle"].values[cy], np.nan)
+        row["n_l"] = nl
+        codes = np.where(done[u3], r["response"].values[u3].astype(float), np.nan)
+        row["response_UC3"] = [RESPONSES[int(c)] if np.isfinite(c) and c >= 0 else None for c in codes]
+        out.append(row)
+    return out
+
+
+def _liquefied(nl: np.ndarray) -> np.ndarray:
+    """N_L of the seeds that liquefied (a seed without liquefaction, −1, is not a number of cycles)."""
+    nl = np.asarray(nl, float)
+    return nl[np.isfinite(nl) & (nl > 0)]
+
+
+def _values(row: dict, name: str) -> np.ndarray:
+    v = _liquefied(row[name]) if name == "n_l" else np.asarray(row[name], float)
+    return v[np.isfinite(v)]
+
+
+def compare(dt_rows: list[dict], reference: float = REFERENCE) -> list[dict]:
+    """Each factor against ``reference``: per observable the mean, the shift of the mean from the
+    reference's and the reference's seed standard deviation; the UC3 response counts; ``complete``
+    (every seed done for every observable) and ``safe`` (see the module docstring; None while not
+    complete or when the reference has fewer than two seeds)."""
+    ref = next((r for r in dt_rows if np.isclose(r["dt_fraction"], reference)), None)
+    if ref is None:
+        raise ValueError(f"dt_fraction: the reference {reference} is not in the campaign "
+                         f"({', '.join(str(r['dt_fraction']) for r in dt_rows)})")
+    out = []
+    for r in dt_rows:
+        c = {"dt_fraction": r["dt_fraction"], "counts": {x: r["response_UC3"].count(x) for x in RESPONSES}}
+        n = len(r["seeds"])
+        c["complete"] = all(np.isfinite(np.asarray(r[k], float)).sum() == n for k in OBSERVABLES)
+        within = []                       # per observable: |shift| <= the reference's seed sd (None: unknown)
+        for k in OBSERVABLES:
+            a, b = _values(r, k), _values(ref, k)
+            mean = float(a.mean()) if a.size else np.nan
+            sd = float(b.std(ddof=1)) if b.size > 1 else np.nan
+            shift = mean - float(b.mean()) if a.size and b.size else np.nan
+            c[k] = {"mean": mean, "shift": shift, "ref_sd": sd}
+            if k == "n_l" and not a.size and not b.size:
+                within.append(True)      # neither liquefies: the counts below compare them
+            else:
+                within.append(bool(abs(shift) <= sd) if np.isfinite(shift) and np.isfinite(sd) else None)
+        # a liquefying seed against one that does not: compare the counts too
+        c["liquefied"] = int(_liquefied(r["n_l"]).size)
+        counts_ok = (all(abs(c["counts"][x] - ref["response_UC3"].count(x)) <= 1 for x in RESPONSES)
+                     and abs(c["liquefied"] - _liquefied(ref["n_l"]).size) <= 1)
+        c["safe"] = None if not c["complete"] or None in within else bool(all(within) and counts_ok)
+        out.append(c)
+    return out
+
+
+def table(dt_rows: list[dict], reference: float = REFERENCE) -> tuple[list[list[str]], list[str]]:
+    """(rows, header) of the book's table: per factor the per-seed values and the verdict."""
+    from .study import LETTER
+    comp = {c["dt_fraction"]: c for c in compare(dt_rows, reference)}
+
+    def seeds(v, fmt):
+        return " ".join("–" if not np.isfinite(x) else ("none" if fmt == "n" and x <= 0 else
+                                                       (f"{int(x)}" if fmt == "n" else f"{x:.3f}"))
+                        for x in np.asarray(v, float))
+
+    def shift(c, k, fmt):
+        s = c[k]["shift"]
+        return "–" if not np.isfinite(s) else (f"{s:+.1f}" if fmt == "n" else f"{s:+.3f}") + (
+            f" (sd {c[k]['ref_sd']:.1f})" if fmt == "n" else f" (sd {c[k]['ref_sd']:.3f})")
+
+    out = []
+    for r in dt_rows:
+        c = comp[r["dt_fraction"]]
+        verdict = ("reference" if np.isclose(r["dt_fraction"], reference) else
+                   {True: "same within the seed scatter", False: "differs", None: "not complete"}[c["safe"]])
+        out.append([f"{r['dt_fraction']:.1f}", seeds(r["e_UC3"], "e"), shift(c, "e_UC3", "e"),
+                    "".join(LETTER.get(x, "·") if x else "–" for x in r["response_UC3"]),
+                    seeds(r["e_UC1"], "e"), shift(c, "e_UC1", "e"), seeds(r["n_l"], "n"), shift(c, "n_l", "n"),
+                    f"{reference / r['dt_fraction']:.2f}", verdict])
+    header = ["dt fraction", "e UC3 per seed", "shift of the mean", "UC3 response per seed",
+              "e UC1 per seed", "shift of the mean", "N_L per seed", "shift of the mean",
+              "steps relative to the reference", "verdict"]
+    return out, header
