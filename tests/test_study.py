@@ -131,3 +131,13 @@ def test_the_default_configuration_is_the_closest_row_of_the_committed_study():
     assert (best["boundary"], best["lever_arm"]) == (presets.DEFAULT_BOUNDARY, presets.ROLLING_LEVER_ARM)
     # no row within ±0.01 of the paper: the reason the default row's μ_prep is calibrated
     assert best["distance"] > 0.01 and (presets.DEFAULT_BOUNDARY, presets.ROLLING_LEVER_ARM) in presets.CALIBRATIONS
+
+
+def test_reading_contrast_puts_density_and_n_l_side_by_side(tmp_path):
+    _two_readings(tmp_path, [0.80, 0.85, 0.86])
+    rows = study.rows(study.load(tmp_path))
+    c = study.reading_contrast(rows, "overlap", "contact_radius")
+    assert [x["boundary"] for x in c] == ["periodic", "walls"]
+    assert np.isclose(c[0]["max_de"], 0.063) and np.isclose(c[1]["max_de"], 0.0)
+    assert c[0]["n_l_a"] == "9 10 none" and c[0]["n_l_b"] == "5 6 7"
+    assert study.reading_contrast(rows, "length", "contact_radius") == []     # length not run

@@ -221,6 +221,28 @@ def _fmt_distance(r: dict) -> str:
     return f"{r['distance']:.3f} ({r['distance_scale']})"
 
 
+def fmt_n_l(r: dict) -> str:
+    """N_L per seed: '10 8 –' (– not run, 'none' no initial liquefaction within the cycle limit)."""
+    return " ".join(str(int(x)) if np.isfinite(x) and x > 0 else ("–" if not np.isfinite(x) else "none")
+                    for x in r["n_l"])
+
+
+def reading_contrast(study_rows: list[dict], a: str, b: str) -> list[dict]:
+    """Per boundary where both readings ``a`` and ``b`` ran: the largest difference of their mean
+    quick-scale void ratios over the three samples and their N_L per seed, i.e. how far two readings
+    differ in density and how far in the cyclic test."""
+    by = {(r["boundary"], r["lever_arm"]): r for r in study_rows if r["run"]}
+    out = []
+    for bd in BOUNDARIES:
+        ra, rb = by.get((bd, a)), by.get((bd, b))
+        if ra is None or rb is None:
+            continue
+        d = quick_scale_delta(ra, rb)
+        out.append({"boundary": bd, "max_de": float(np.nanmax(np.abs(d))) if d is not None else np.nan,
+                    "n_l_a": fmt_n_l(ra), "n_l_b": fmt_n_l(rb)})
+    return out
+
+
 def table_rows(study_rows: list[dict]) -> list[list[str]]:
     """Rows of the book's table: one line per study row."""
     out = []
@@ -229,8 +251,7 @@ def table_rows(study_rows: list[dict]) -> list[list[str]]:
             out.append([r["boundary"], r["lever_arm"], "not run yet"] + ["–"] * (len(TABLE_HEADER) - 3))
             continue
         resp = " ".join("".join(LETTER.get(x, "·") if x else "–" for x in r[f"response_{s}"]) for s in SAMPLES)
-        nl = " ".join(str(int(x)) if np.isfinite(x) and x > 0 else ("–" if not np.isfinite(x) else "none")
-                      for x in r["n_l"])
+        nl = fmt_n_l(r)
         interior = (" / ".join(_fmt_e(r[f"e_interior_{s}"]).split(" ")[0] for s in SAMPLES)
                     if r["boundary"] == "walls" and f"e_interior_UC1" in r else "")
         m = r["response_matches"]
