@@ -141,3 +141,6 @@ def test_reading_contrast_puts_density_and_n_l_side_by_side(tmp_path):
     assert np.isclose(c[0]["max_de"], 0.063) and np.isclose(c[1]["max_de"], 0.0)
     assert c[0]["n_l_a"] == "9 10 none" and c[0]["n_l_b"] == "5 6 7"
     assert study.reading_contrast(rows, "length", "contact_radius") == []     # length not run
+    by = {study.name(r): r for r in rows}
+    assert study.behaviour(by["periodic / overlap"]) == ("periodic / overlap: responses as the paper's 9 of 9, "
+                                                         "liquefies in 2 of 3 seeds (N_L within 9 ± 2 in 2)")

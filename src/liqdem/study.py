@@ -227,6 +227,16 @@ def fmt_n_l(r: dict) -> str:
                     for x in r["n_l"])
 
 
+def behaviour(r: dict) -> str:
+    """A row's observables other than the void ratio, in words: 'walls / length: responses as the
+    paper's 4 of 9, liquefies in 3 of 3 seeds (N_L within 9 ± 2 in 1)'."""
+    m = r["response_matches"]
+    nl = np.asarray(r["n_l"], float)
+    ran = int(np.isfinite(nl).sum())
+    return (f"{name(r)}: responses as the paper's {m[0]} of {m[1]}, liquefies in {int(np.sum(nl > 0))} of {ran} "
+            f"seeds (N_L within {PAPER_NL} ± 2 in {r['n_l_within'][0]})")
+
+
 def reading_contrast(study_rows: list[dict], a: str, b: str) -> list[dict]:
     """Per boundary where both readings ``a`` and ``b`` ran: the largest difference of their mean
     quick-scale void ratios over the three samples and their N_L per seed, i.e. how far two readings
