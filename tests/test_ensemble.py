@@ -106,3 +106,9 @@ def test_stale_cases_are_ignored(campaigns, tmp_path):
     assert len(ensemble.case_files(spec)) == 2
     spec.write_text(spec.read_text().replace("max_cycles: 2", "max_cycles: 3"))
     assert ensemble.case_files(spec) == {}
+
+
+def test_the_command_refuses_an_unknown_file_name(capsys):
+    with pytest.raises(SystemExit) as e:
+        ensemble.main(["--only", "robustness,bogus"])
+    assert e.value.code == 2 and "--only: bogus not one of robustness, csr, size" in capsys.readouterr().err

@@ -330,15 +330,20 @@ def default_mismatch(ds: xr.Dataset) -> str | None:
 ENSEMBLE_FILES = ("robustness", "csr", "size")
 
 
+def check_only(only) -> None:
+    """Refuse names in ``only`` that are not one of :data:`ENSEMBLE_FILES` (ValueError naming them)."""
+    unknown = set(only) - set(ENSEMBLE_FILES)
+    if unknown:
+        raise ValueError(f"only: {', '.join(sorted(unknown))} not one of {', '.join(ENSEMBLE_FILES)}")
+
+
 def build(campaigns_dir, paper_dir, out_dir, only=ENSEMBLE_FILES) -> dict[str, Path]:
     """Write robustness.nc, csr.nc and size.nc (those named in ``only``) into ``out_dir`` from the
     campaign outputs."""
     c = Path(campaigns_dir)
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    unknown = set(only) - set(ENSEMBLE_FILES)
-    if unknown:
-        raise ValueError(f"only: {', '.join(sorted(unknown))} not one of {', '.join(ENSEMBLE_FILES)}")
+    check_only(only)
     makers = {"robustness": lambda: robustness(c / "robustness.yaml"),
               "csr": lambda: csr_curve(c / "csr.yaml", c / "robustness.yaml"),
               "size": lambda: size_check(c / "size_ci.yaml", c / "robustness.yaml", paper_dir)}
@@ -375,8 +380,10 @@ def main(argv=None) -> int:  # pragma: no cover - used by `make beyond`
                     help=f"comma-separated files to build, of {', '.join(ENSEMBLE_FILES)} (default: all)")
     a = ap.parse_args(argv)
     only = tuple(x.strip() for x in a.only.split(",") if x.strip())
-    if set(only) - set(ENSEMBLE_FILES):
-        ap.error(f"--only: {a.only!r}: each must be one of {', '.join(ENSEMBLE_FILES)}")
+    try:
+        check_only(only)
+    except ValueError as exc:
+        ap.error(f"--{exc}")
     for name, p in build(a.campaigns, a.paper, a.out, only).items():
         print(f"{name}: {p} ({p.stat().st_size / 1e3:.0f} kB)")
     return 0
