@@ -127,6 +127,7 @@ beyond: $(STAMP)
 	cp data/beyond/cyclic_rate/cyclic_rate.nc book/data/beyond/cyclic_rate.nc
 	$(VENV)/bin/liqdem campaign book/campaigns/dt_convergence.yaml --workers $(WORKERS) $(CAMPAIGN_ARGS)
 	cp data/beyond/dt_convergence/dt_convergence.nc book/data/beyond/dt_convergence.nc
+	cp data/beyond/dt_convergence/failures.json book/data/beyond/dt_convergence_failures.json
 	$(PY) -m liqdem.preparation_checks --workers $(WORKERS) --default-seeds 1,2,3 --paper-lever-arms contact_radius,overlap,length --out book/data/beyond/preparation_checks.nc
 	$(MAKE) data SCALE=paper
 	$(PY) -m liqdem.ensemble --campaigns book/campaigns --paper data/paper --out book/data/beyond

@@ -26,7 +26,7 @@ overrides:
 """
 
 
-def test_campaign_runs_fails_one_resumes_and_combines(tmp_path):
+def test_campaign_runs_fails_one_resumes_and_combines(tmp_path, capsys):
     spec = tmp_path / "c.yaml"
     spec.write_text(SPEC)
     r = run_campaign(spec, workers=2, quiet=True)
@@ -65,6 +65,8 @@ def test_campaign_runs_fails_one_resumes_and_combines(tmp_path):
     part = xr.load_dataset(r["dataset"])
     assert dict(part.sizes)["seed"] == 3 and not (tmp_path / "out" / "cases" / "test=UC1__seed=3__scale=ci__mu_prep=0.143").exists()
     assert list(part["status"].sel(test="UC1", scale="ci", mu_prep=0.143).values) == [0, 0, 2]
+    assert np.all(part["status"].sel(mu_prep=-1.0, seed=[1, 2]).values == 1)     # failed before, kept failed
+    assert "2 failed before, 2 not run yet" in capsys.readouterr().out
     assert np.array_equal(part["q_peak"].sel(seed=[1, 2]).values, ds["q_peak"].values, equal_nan=True)
 
 

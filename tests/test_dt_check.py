@@ -61,3 +61,8 @@ def test_an_unfinished_factor_has_no_verdict_and_a_missing_reference_is_refused(
     assert dt_check.table(dt_check.rows(ds))[0][1][-1] == "not complete"
     with pytest.raises(ValueError, match="reference 0.3"):
         dt_check.compare(dt_check.rows(ds), reference=0.3)
+    st[1, 1, 0, 1] = 1                                     # the second seed's cyclic test at 0.4 failed
+    ds = _campaign([[0.78, 0.79, 0.80]] * 2, [[0.74, 0.75, 0.76]] * 2, [[15, 12, 13]] * 2, [FLOWS, FLOWS], st)
+    c = dt_check.compare(dt_check.rows(ds))
+    assert c[1]["failed"] == 1 and c[1]["safe"] is False
+    assert dt_check.table(dt_check.rows(ds))[0][1][-1] == "1 case failed"

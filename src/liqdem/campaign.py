@@ -143,8 +143,9 @@ def run_campaign(spec: Spec | str | os.PathLike, *, scheduler: str | None = None
                  quiet: bool = False, combine_only: bool = False, only=None) -> dict:
     """Run (or resume) a campaign and write the combined Dataset.
 
-    ``combine_only``: run nothing, only combine the cases finished so far (the others get status
-    "missing"), e.g. to use part of a long campaign while the rest waits for another session.
+    ``combine_only``: run nothing, only combine the cases finished so far (those listed in failures.json
+    get status "failed", the others "missing"), e.g. to use part of a long campaign while the rest
+    waits for another session.
     ``only``: run only the grid points in this selection (``["test=UC3", "seed=1,2"]`` or
     {name: values}, see :func:`parse_selection`); the others are kept as they are (finished ones in the
     combined file, failures of an earlier run in failures.json) or count as missing.
@@ -173,11 +174,12 @@ def run_campaign(spec: Spec | str | os.PathLike, *, scheduler: str | None = None
             left_out.add(key)
     kept = _earlier_failures(out, left_out)     # failures of points this selection leaves out
     failures, ran = [], 0
-    if combine_only:
+    if combine_only:     # the cases that failed in an earlier run stay failed, the others not done are missing
         ds_path = out / f"{spec.name}.nc"
-        combine(spec, missing=set(todo) | left_out).pipe(_write_nc, ds_path)
-        return {"total": len(points), "run": 0, "skipped": skipped, "failed": 0, "missing": len(todo) + len(left_out),
-                "failures": [], "dataset": ds_path}
+        before = {f["key"] for f in _earlier_failures(out, set(todo) | left_out)}
+        combine(spec, failed=before, missing=(set(todo) | left_out) - before).pipe(_write_nc, ds_path)
+        return {"total": len(points), "run": 0, "skipped": skipped, "failed": 0, "failed_before": len(before),
+                "missing": len(todo) + len(left_out) - len(before), "failures": [], "dataset": ds_path}
     # one preparation task per distinct sample; a case that cannot even be configured fails here
     from .api import check_case, shared_sample_path
     from .presets import case

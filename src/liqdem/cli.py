@@ -422,7 +422,8 @@ def _cmd_campaign(args):
     r = run_campaign(args.spec, scheduler=args.scheduler, workers=args.workers, quiet=args.quiet,
                      combine_only=args.combine_only, only=args.only)
     print(f"campaign: {r['total']} cases, {r['run']} run, {r['skipped']} skipped (done before), "
-          f"{r['failed']} failed" + (f", {r['missing']} not run yet" if r["missing"] else "") + f" -> {r['dataset']}")
+          f"{r['failed']} failed" + (f", {r['failed_before']} failed before" if r.get("failed_before") else "")
+          + (f", {r['missing']} not run yet" if r["missing"] else "") + f" -> {r['dataset']}")
     for f in r["failures"]:
         print(f"  failed {f['key']}: {f['error']}", file=sys.stderr)
     return 1 if r["failed"] else 0

@@ -11,8 +11,10 @@ test's) before shear, the response type of UC3 (:data:`liqdem.campaign.RESPONSES
 UC1-cyclic (−1: none within the cycle limit).  A factor is called safe when, against the reference
 factor, (1) each mean shifts by no more than the seed standard deviation of the reference (the seed
 scatter: a shift smaller than that cannot be told from another draw of the packing) and (2) the
-number of seeds with each UC3 response differs by at most one.  The number of steps scales as 1/f by
-construction (the automatic step), so a safe f is time to solution for free.
+number of seeds with each UC3 response differs by at most one; a factor at which a case fails (its
+failures.json says why, e.g. a preparation that does not reach equilibrium) is not safe.  The
+number of steps scales as 1/f by construction (the automatic step), so a safe f is time to solution
+for free.
 """
 
 from __future__ import annotations
@@ -37,7 +39,8 @@ def rows(ds) -> list[dict]:
         r = d.sel(dt_fraction=f)
         done = r["status"].values == 0                                   # (test, seed)
         tests = list(r["test"].values)
-        row = {"dt_fraction": float(f), "seeds": seeds}
+        row = {"dt_fraction": float(f), "seeds": seeds,
+               "failed": int(np.sum(r["status"].values == 1))}                 # cases that ran and failed
         u3 = tests.index("UC3")
         cy = tests.index("UC1-cyclic")
         row["e_UC3"] = np.where(done[u3], r["void_ratio_before_shear"].values[u3], np.nan)
@@ -90,7 +93,11 @@ def compare(dt_rows: list[dict], reference: float = REFERENCE) -> list[dict]:
         c["liquefied"] = int(_liquefied(r["n_l"]).size)
         counts_ok = (all(abs(c["counts"][x] - ref["response_UC3"].count(x)) <= 1 for x in RESPONSES)
                      and abs(c["liquefied"] - _liquefied(ref["n_l"]).size) <= 1)
-        c["safe"] = None if not c["complete"] or None in within else bool(all(within) and counts_ok)
+        c["failed"] = r.get("failed", 0)
+        if c["failed"]:
+            c["safe"] = False           # a case that fails at this factor (e.g. a preparation that does not converge)
+        else:
+            c["safe"] = None if not c["complete"] or None in within else bool(all(within) and counts_ok)
         out.append(c)
     return out
 
@@ -114,6 +121,7 @@ def table(dt_rows: list[dict], reference: float = REFERENCE) -> tuple[list[list[
     for r in dt_rows:
         c = comp[r["dt_fraction"]]
         verdict = ("reference" if np.isclose(r["dt_fraction"], reference) else
+                   f"{c['failed']} case{'s' if c['failed'] > 1 else ''} failed" if c["failed"] else
                    {True: "same within the seed scatter", False: "differs", None: "not complete"}[c["safe"]])
         out.append([f"{r['dt_fraction']:.1f}", seeds(r["e_UC3"], "e"), shift(c, "e_UC3", "e"),
                     "".join(LETTER.get(x, "·") if x else "–" for x in r["response_UC3"]),
