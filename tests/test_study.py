@@ -144,3 +144,27 @@ def test_reading_contrast_puts_density_and_n_l_side_by_side(tmp_path):
     by = {study.name(r): r for r in rows}
     assert study.behaviour(by["periodic / overlap"]) == ("periodic / overlap: responses as the paper's 9 of 9, "
                                                          "liquefies in 2 of 3 seeds (N_L within 9 ± 2 in 2)")
+
+
+def test_rows_of_a_calibrated_configuration_from_size_and_campaign_files(tmp_path):
+    """The default from the size check's quick scale and another reading from its own campaign file
+    come out as rows of the same shape, so the chapter can put them side by side."""
+    seeds, scales = [1, 2, 3, 4], ["ci", "quick"]
+    e = np.array([0.78, 0.82, 0.83])[:, None, None] + np.zeros((3, 2, 4))
+    resp = np.zeros((3, 2, 4), np.float32)
+    resp[1], resp[2] = 1, 3                                  # D, Q, F in every seed
+    resp[2, 1, 1] = np.nan                                   # a seed whose file had no response
+    size = xr.Dataset({"void_ratio_before_shear": (("size_test", "scale", "seed"), e),
+                       "void_ratio_interior_before_shear": (("size_test", "scale", "seed"), e - 0.06),
+                       "response": (("size_test", "scale", "seed"), resp),
+                       "cyclic_initial_liquefaction_cycle": (("scale", "seed"), np.array([[-1.0] * 4, [9, 12, -1, 10]]))},
+                      coords={"size_test": ["UC1", "UC2", "UC3"], "scale": scales, "seed": seeds})
+    d = study.size_row(size, "walls", "contact_radius")
+    assert d["seeds"] == [1, 2, 3] and list(d["n_l"]) == [9, 12, -1] and d["response_UC3"] == ["flows", None, "flows"]
+    assert d["response_matches"] == (8, 8) and d["n_l_within"] == (1, 3) and all(d["ordered"])
+    assert np.isnan(d["distance"])
+    camp = _campaign("length", NEAR, ["dilates", "qss_then_dilation", "flows"], [9, 10, 11]).sel(boundary="walls", drop=True)
+    c = study.campaign_row(camp, "walls")
+    assert (c["boundary"], c["lever_arm"]) == ("walls", "length") and list(c["n_l"]) == [9, 10, 11]
+    assert c["response_matches"] == (9, 9) and np.allclose(c["e_UC2"], 0.85)
+    assert len(study.table_rows([d, c])[1]) == len(study.TABLE_HEADER)

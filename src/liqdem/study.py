@@ -82,6 +82,14 @@ def row_summary(ds, boundary: str, lever_arm: str, paper_walls: dict) -> dict:
         out["n_l"] = np.where(done[i], r["initial_liquefaction_cycle"].values[i], np.nan)
     else:
         out["n_l"] = np.full(len(seeds), np.nan)
+    return _finish(out, paper_walls)
+
+
+def _finish(out: dict, paper_walls: dict) -> dict:
+    """The derived observables of a row dict that holds its per-seed values: the ordering per seed,
+    the distance to the paper's e, the responses as the paper's and N_L within its band."""
+    boundary, lever_arm, seeds = out["boundary"], out["lever_arm"], out["seeds"]
+    e = {s: out[f"e_{s}"] for s in SAMPLES}
     out["ordered"] = [bool(e["UC1"][k] < e["UC2"][k] < e["UC3"][k]) if not np.isnan([e[s][k] for s in SAMPLES]).any()
                       else None for k in range(len(seeds))]
     if boundary == "walls":
@@ -100,6 +108,30 @@ def row_summary(ds, boundary: str, lever_arm: str, paper_walls: dict) -> dict:
     nl = out["n_l"][np.isfinite(out["n_l"])]
     out["n_l_within"] = (int(np.sum(np.abs(nl - PAPER_NL) <= 2)), int(nl.size))
     return out
+
+
+def size_row(size, boundary: str, lever_arm: str, seeds=(1, 2, 3), scale: str = "quick") -> dict:
+    """The row dict (as :func:`row_summary`'s) of the default configuration from the size-check file
+    ``size.nc`` (:func:`liqdem.ensemble.size_check`) at ``scale`` for ``seeds``; no distance (the
+    calibrated row is matched to the paper's e by construction)."""
+    d = size.sel(scale=scale, seed=list(seeds))
+    out = {"boundary": boundary, "lever_arm": lever_arm, "seeds": [int(x) for x in seeds], "run": True}
+    for s in SAMPLES:
+        t = d.sel(size_test=s)
+        out[f"e_{s}"] = t["void_ratio_before_shear"].values.astype(float)
+        out[f"e_interior_{s}"] = t["void_ratio_interior_before_shear"].values.astype(float)
+        out[f"response_{s}"] = [RESPONSES[int(c)] if np.isfinite(c) and c >= 0 else None
+                                for c in t["response"].values.astype(float)]
+    out["n_l"] = d["cyclic_initial_liquefaction_cycle"].values.astype(float)
+    return _finish(out, {})
+
+
+def campaign_row(ds, boundary: str) -> dict:
+    """The row dict of a campaign file over test × seed × scale × lever_arm (one reading, one
+    boundary, e.g. ``book/campaigns/calibrated_length.yaml``); no distance, as :func:`size_row`."""
+    ds = ds.sel(scale="quick") if "scale" in ds.dims else ds
+    arm = str(ds["lever_arm"].values[0])
+    return {**row_summary(ds.expand_dims(boundary=[boundary]), boundary, arm, {}), "run": True}
 
 
 STUDY_LEVER_ARMS = ("contact_radius", "overlap", "length")
