@@ -128,6 +128,8 @@ beyond: $(STAMP)
 	$(VENV)/bin/liqdem campaign book/campaigns/dt_convergence.yaml --workers $(WORKERS) $(CAMPAIGN_ARGS)
 	cp data/beyond/dt_convergence/dt_convergence.nc book/data/beyond/dt_convergence.nc
 	cp data/beyond/dt_convergence/failures.json book/data/beyond/dt_convergence_failures.json
+	$(VENV)/bin/liqdem campaign book/campaigns/calibrated_length.yaml --workers $(WORKERS) $(CAMPAIGN_ARGS)
+	cp data/beyond/calibrated_length/calibrated_length.nc book/data/beyond/calibrated_length.nc
 	$(PY) -m liqdem.preparation_checks --workers $(WORKERS) --default-seeds 1,2,3 --paper-lever-arms contact_radius,overlap,length --out book/data/beyond/preparation_checks.nc
 	$(MAKE) data SCALE=paper
 	$(PY) -m liqdem.ensemble --campaigns book/campaigns --paper data/paper --out book/data/beyond
