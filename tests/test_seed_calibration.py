@@ -54,8 +54,9 @@ def test_size_offsets_are_quick_minus_paper_scale_walled_e_per_seed():
     expect = np.mean([by_seed[int(k)] - e for k, e in zip(pw["seed"].values, pw["void_ratio"].values)])
     assert off["UC2"] == pytest.approx(expect, abs=1e-12)
     assert all(v > 0 for v in off.values())                            # the smaller box is looser
-    with pytest.raises(ValueError, match="overlap"):
-        sc.size_offsets(ds, checks, "overlap")
+    without = checks.isel(run=np.nonzero(checks["lever_arm"].values != "overlap")[0])
+    with pytest.raises(ValueError, match="overlap"):     # a reading in the study without paper-scale samples
+        sc.size_offsets(ds, without, "overlap")
 
 
 def test_the_command_line_writes_its_record_atomically(monkeypatch, tmp_path):
