@@ -233,3 +233,18 @@ def test_the_time_step_fraction_can_be_gridded():
     assert got == {(t, f) for t in ("UC3", "UC1-cyclic") for f in (0.2, 0.3, 0.4)}
     with pytest.raises(ParameterError, match="grid.dt_fraction"):
         parse_spec({"name": "x", "out": "o", "grid": {"dt_fraction": [1.5]}})
+
+
+def test_done_values_mask_unfinished_cases_and_response_names_read_fill_values():
+    import numpy as np
+    import xarray as xr
+    from liqdem.campaign import done_values, response_names
+    r = xr.Dataset({"status": (("test", "seed"), np.array([[0, 1, 2], [0, 0, 0]], np.int8)),
+                    "void_ratio_before_shear": (("test", "seed"), np.array([[0.7, 0.8, 0.9], [1.0, 1.1, 1.2]])),
+                    "response": (("test", "seed"), np.array([[3, 0, 0], [-1, 1, 2]], np.int8))},
+                   coords={"test": ["UC3", "UC1"], "seed": [1, 2, 3]})
+    e = done_values(r, "UC3", "void_ratio_before_shear")
+    assert e[0] == 0.7 and np.isnan(e[1:]).all()                    # failed (1) and missing (2) are masked
+    assert list(done_values(r, "UC1", "void_ratio_before_shear")) == [1.0, 1.1, 1.2]
+    assert response_names(done_values(r, "UC3", "response")) == ["flows", None, None]
+    assert response_names([-1, np.nan, 1.0]) == [None, None, "qss_then_dilation"]

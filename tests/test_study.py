@@ -168,3 +168,18 @@ def test_rows_of_a_calibrated_configuration_from_size_and_campaign_files(tmp_pat
     assert (c["boundary"], c["lever_arm"]) == ("walls", "length") and list(c["n_l"]) == [9, 10, 11]
     assert c["response_matches"] == (9, 9) and np.allclose(c["e_UC2"], 0.85)
     assert len(study.table_rows([d, c])[1]) == len(study.TABLE_HEADER)
+
+
+def test_n_l_bracket_of_two_readings():
+    """The seed mean counts only seeds that liquefied; the paper's 9 is bracketed only strictly."""
+    a = {"lever_arm": "contact_radius", "n_l": np.array([15.0, 12.0, -1.0])}
+    b = {"lever_arm": "length", "n_l": np.array([5.0, 5.0, 4.0])}
+    none = {"lever_arm": "overlap", "n_l": np.array([-1.0, np.nan, -1.0])}
+    assert study.mean_n_l(a) == 13.5 and np.isnan(study.mean_n_l(none))
+    means, between = study.n_l_bracket([a, b])
+    assert between and np.isclose(means["length"], 14 / 3)
+    assert not study.n_l_bracket([a, {"lever_arm": "x", "n_l": np.array([10.0])}])[1]   # both above 9
+    assert not study.n_l_bracket([a, {"lever_arm": "x", "n_l": np.array([9.0])}])[1]    # 9 itself: not between
+    assert study.n_l_bracket([a, b, none])[1]
+    assert study.n_l_bracket_note([a, b]) == ("the paper's N_L = 9 lies between the two readings' seed means "
+                                              "of N_L (contact_radius 13.5, length 4.7)")

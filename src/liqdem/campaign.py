@@ -76,6 +76,22 @@ def response_attrs() -> dict:
             "_FillValue": np.int8(-1)}
 
 
+def done_values(r, test: str, var: str):
+    """(n_seed,) float values of ``var`` for ``test`` in a combined campaign slice ``r`` over
+    (test, seed), NaN where that case is not done (status ≠ 0); the one place where the readers of
+    campaign files (:mod:`liqdem.study`, :mod:`liqdem.dt_check`) mask unfinished cases."""
+    import numpy as np
+    i = list(r["test"].values).index(test)
+    return np.where(r["status"].values[i] == 0, r[var].values[i].astype(float), np.nan)
+
+
+def response_names(codes) -> list:
+    """Names in :data:`RESPONSES` of float response codes, None for NaN or −1 (the file's _FillValue
+    reads back as NaN in a float array)."""
+    import numpy as np
+    return [RESPONSES[int(c)] if np.isfinite(c) and c >= 0 else None for c in np.asarray(codes, float)]
+
+
 def is_done(case_dir: Path, kw: dict) -> bool:
     """True if ``case_dir/<test>.nc`` validates and was made with this configuration."""
     from .presets import case

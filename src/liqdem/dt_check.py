@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .campaign import RESPONSES
+from .campaign import RESPONSES, done_values, response_names
 
 REFERENCE = 0.2
 """The factor of today's default (:class:`liqdem.params.Integration` ``dt_fraction``)."""
@@ -37,18 +37,12 @@ def rows(ds) -> list[dict]:
     out = []
     for f in d["dt_fraction"].values:
         r = d.sel(dt_fraction=f)
-        done = r["status"].values == 0                                   # (test, seed)
-        tests = list(r["test"].values)
         row = {"dt_fraction": float(f), "seeds": seeds,
                "failed": int(np.sum(r["status"].values == 1))}                 # cases that ran and failed
-        u3 = tests.index("UC3")
-        cy = tests.index("UC1-cyclic")
-        row["e_UC3"] = np.where(done[u3], r["void_ratio_before_shear"].values[u3], np.nan)
-        row["e_UC1"] = np.where(done[cy], r["void_ratio_before_shear"].values[cy], np.nan)
-        nl = np.where(done[cy], r["initial_liquefaction_cycle"].values[cy], np.nan)
-        row["n_l"] = nl
-        codes = np.where(done[u3], r["response"].values[u3].astype(float), np.nan)
-        row["response_UC3"] = [RESPONSES[int(c)] if np.isfinite(c) and c >= 0 else None for c in codes]
+        row["e_UC3"] = done_values(r, "UC3", "void_ratio_before_shear")
+        row["e_UC1"] = done_values(r, "UC1-cyclic", "void_ratio_before_shear")
+        row["n_l"] = done_values(r, "UC1-cyclic", "initial_liquefaction_cycle")
+        row["response_UC3"] = response_names(done_values(r, "UC3", "response"))
         out.append(row)
     return out
 

@@ -20,7 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .campaign import RESPONSES
+from .campaign import done_values, response_names
 from .paper import TABLE1
 
 SAMPLES = ("UC1", "UC2", "UC3")
@@ -60,28 +60,18 @@ def paper_scale_walls(checks) -> dict:
 def row_summary(ds, boundary: str, lever_arm: str, paper_walls: dict) -> dict:
     """Observables of one study row (see the module docstring); NaN / '–' where not run."""
     r = ds.sel(boundary=boundary, lever_arm=lever_arm)
-    done = r["status"].values == 0                                   # (test, seed)
     tests = list(r["test"].values)
     seeds = [int(s) for s in r["seed"].values]
     out = {"boundary": boundary, "lever_arm": lever_arm, "seeds": seeds}
-    e = {}
     for s in SAMPLES:
-        i = tests.index(s)
-        e[s] = np.where(done[i], r["void_ratio_before_shear"].values[i], np.nan)
-        out[f"e_{s}"] = e[s]
+        out[f"e_{s}"] = done_values(r, s, "void_ratio_before_shear")
         if "void_ratio_interior_before_shear" in r:
-            out[f"e_interior_{s}"] = np.where(done[i], r["void_ratio_interior_before_shear"].values[i], np.nan)
-        # the file's _FillValue (−1) reads back as NaN in a float array
-        codes = (np.where(done[i], r["response"].values[i].astype(float), np.nan) if "response" in r
-                 else np.full(len(seeds), np.nan))
-        out[f"response_{s}"] = [RESPONSES[int(c)] if np.isfinite(c) and c >= 0 else None for c in codes]
-    # no UC1-cyclic column only when no reading of the joined file has run it (the outer join in
-    # :func:`load` gives a reading without it NaN status, so done is False there)
-    if "UC1-cyclic" in tests:
-        i = tests.index("UC1-cyclic")
-        out["n_l"] = np.where(done[i], r["initial_liquefaction_cycle"].values[i], np.nan)
-    else:
-        out["n_l"] = np.full(len(seeds), np.nan)
+            out[f"e_interior_{s}"] = done_values(r, s, "void_ratio_interior_before_shear")
+        out[f"response_{s}"] = response_names(done_values(r, s, "response") if "response" in r
+                                              else np.full(len(seeds), np.nan))
+    # a file without a UC1-cyclic column: no reading joined into it has run that test
+    out["n_l"] = (done_values(r, "UC1-cyclic", "initial_liquefaction_cycle") if "UC1-cyclic" in tests
+                  else np.full(len(seeds), np.nan))
     return _finish(out, paper_walls)
 
 
@@ -120,8 +110,7 @@ def size_row(size, boundary: str, lever_arm: str, seeds=(1, 2, 3), scale: str = 
         t = d.sel(size_test=s)
         out[f"e_{s}"] = t["void_ratio_before_shear"].values.astype(float)
         out[f"e_interior_{s}"] = t["void_ratio_interior_before_shear"].values.astype(float)
-        out[f"response_{s}"] = [RESPONSES[int(c)] if np.isfinite(c) and c >= 0 else None
-                                for c in t["response"].values.astype(float)]
+        out[f"response_{s}"] = response_names(t["response"].values)
     out["n_l"] = d["cyclic_initial_liquefaction_cycle"].values.astype(float)
     return _finish(out, {})
 
@@ -267,6 +256,28 @@ def behaviour(r: dict) -> str:
     ran = int(np.isfinite(nl).sum())
     return (f"{name(r)}: responses as the paper's {m[0]} of {m[1]}, liquefies in {int(np.sum(nl > 0))} of {ran} "
             f"seeds (N_L within {PAPER_NL} ± 2 in {r['n_l_within'][0]})")
+
+
+def mean_n_l(r: dict) -> float:
+    """Seed mean of a row's N_L over the seeds that liquefied; NaN if none did (or none ran)."""
+    nl = np.asarray(r["n_l"], float)
+    hit = nl[np.isfinite(nl) & (nl > 0)]
+    return float(hit.mean()) if hit.size else np.nan
+
+
+def n_l_bracket(study_rows: list[dict]) -> tuple[dict, bool]:
+    """({lever arm: :func:`mean_n_l`}, whether the paper's N_L lies strictly between the means of
+    exactly two rows that liquefied): do two readings at the same density bracket the paper's cycle?"""
+    means = {r["lever_arm"]: mean_n_l(r) for r in study_rows}
+    lo_hi = sorted(v for v in means.values() if np.isfinite(v))
+    return means, len(lo_hi) == 2 and lo_hi[0] < PAPER_NL < lo_hi[1]
+
+
+def n_l_bracket_note(study_rows: list[dict]) -> str:
+    """The model chapter's sentence on :func:`n_l_bracket`."""
+    means, between = n_l_bracket(study_rows)
+    return (f"the paper's N_L = {PAPER_NL} {'lies' if between else 'does not lie'} between the two readings' "
+            "seed means of N_L (" + ", ".join(f"{a} {v:.1f}" for a, v in means.items()) + ")")
 
 
 def reading_contrast(study_rows: list[dict], a: str, b: str) -> list[dict]:
