@@ -183,3 +183,24 @@ def test_n_l_bracket_of_two_readings():
     assert study.n_l_bracket([a, b, none])[1]
     assert study.n_l_bracket_note([a, b]) == ("the paper's N_L = 9 lies between the two readings' seed means "
                                               "of N_L (contact_radius 13.5, length 4.7)")
+
+
+def test_walls_size_order_compares_the_ranked_walled_rows_at_both_sizes(tmp_path):
+    """contact_radius is the denser walled row at quick scale (0.79 vs 0.80 ...); its paper-scale
+    samples decide whether it is still the denser one there."""
+    _two_readings(tmp_path, [0.79, 0.84, 0.85])
+    ds = study.load(tmp_path)
+    one = study.rows(ds, _paper_walls("overlap", [0.75, 0.79, 0.80], 3))
+    assert study.walls_size_order(one) is None                       # only one walled row ranked
+    assert study.walls_size_order_note(one) == "fewer than two walled rows are ranked yet"
+
+    def both(e_cr):
+        checks = xr.concat([_paper_walls("overlap", [0.75, 0.79, 0.80], 3),
+                            _paper_walls("contact_radius", e_cr, 3)], dim="run")
+        return study.rows(ds, checks)
+    kept = study.walls_size_order(both([0.74, 0.78, 0.79]))
+    assert kept == {"quick": ["walls / contact_radius", "walls / overlap"],
+                    "paper": ["walls / contact_radius", "walls / overlap"], "same": True}
+    swapped = both([0.76, 0.80, 0.81])
+    assert not study.walls_size_order(swapped)["same"]
+    assert study.walls_size_order_note(swapped).startswith("the walled rows do not keep")

@@ -212,6 +212,33 @@ def unranked_walls_note(study_rows: list[dict], best: dict | None) -> str:
     return "; ".join(notes) or "none"
 
 
+def walls_size_order(study_rows: list[dict]) -> dict | None:
+    """Does the quick-scale order of density of the ranked walled rows hold at the paper's size?
+
+    Returns {"quick": [names], "paper": [names]} (each densest first, by the mean e over the three
+    samples: seed means at quick scale, paper-scale means as the distance uses) and "same" (bool);
+    None with fewer than two ranked walled rows."""
+    walls = [r for r in study_rows if r["boundary"] == "walls" and ranked(r)]
+    if len(walls) < 2:
+        return None
+    quick = sorted(walls, key=lambda r: np.mean([np.nanmean(r[f"e_{s}"]) for s in SAMPLES]))
+    paper = sorted(walls, key=lambda r: np.mean([r["e_mean_for_distance"][s] for s in SAMPLES]))
+    return {"quick": [name(r) for r in quick], "paper": [name(r) for r in paper],
+            "same": [name(r) for r in quick] == [name(r) for r in paper]}
+
+
+def walls_size_order_note(study_rows: list[dict]) -> str:
+    """The model chapter's sentence on :func:`walls_size_order`."""
+    o = walls_size_order(study_rows)
+    if o is None:
+        return "fewer than two walled rows are ranked yet"
+    if o["same"]:
+        return "the walled rows keep their quick-scale order of density at the paper's size (densest first: " \
+            + ", ".join(o["paper"]) + ")"
+    return ("the walled rows do not keep their quick-scale order of density at the paper's size (densest first, "
+            "quick: " + ", ".join(o["quick"]) + "; paper: " + ", ".join(o["paper"]) + ")")
+
+
 def best_on_n_l(study_rows: list[dict]) -> list[dict]:
     """The rows whose UC1-cyclic liquefies within the paper's N_L ± 2 in most of their seeds."""
     return [r for r in study_rows if r["run"] and r["n_l_within"][1] and 2 * r["n_l_within"][0] > r["n_l_within"][1]]
