@@ -117,19 +117,19 @@ book-only: $(STAMP)
 # files are copied as they are, plus the preparation checks (rate halving, paper-scale walled samples).
 BEYOND_CAMPAIGNS := size_ci robustness csr
 MODEL_FORM := contact_radius overlap length
+# campaigns whose combined file the book reads as it is (rate cap, time step, the calibrated length row);
+# a campaign with failed cases exits 1 but still writes its file, which records them
+COPIED_CAMPAIGNS := cyclic_rate cyclic_rate_default dt_convergence calibrated_length
 beyond: $(STAMP)
 	for c in $(BEYOND_CAMPAIGNS); do \
 	  $(VENV)/bin/liqdem campaign book/campaigns/$$c.yaml --workers $(WORKERS) $(CAMPAIGN_ARGS); done
 	for a in $(MODEL_FORM); do \
 	  $(VENV)/bin/liqdem campaign book/campaigns/model_form_$$a.yaml --workers $(WORKERS) $(CAMPAIGN_ARGS) && \
 	  cp data/beyond/model_form_$$a/model_form_$$a.nc book/data/beyond/model_form_$$a.nc; done
-	$(VENV)/bin/liqdem campaign book/campaigns/cyclic_rate.yaml --workers $(WORKERS) $(CAMPAIGN_ARGS)
-	cp data/beyond/cyclic_rate/cyclic_rate.nc book/data/beyond/cyclic_rate.nc
-	$(VENV)/bin/liqdem campaign book/campaigns/dt_convergence.yaml --workers $(WORKERS) $(CAMPAIGN_ARGS)
-	cp data/beyond/dt_convergence/dt_convergence.nc book/data/beyond/dt_convergence.nc
+	for c in $(COPIED_CAMPAIGNS); do \
+	  $(VENV)/bin/liqdem campaign book/campaigns/$$c.yaml --workers $(WORKERS) $(CAMPAIGN_ARGS); \
+	  cp data/beyond/$$c/$$c.nc book/data/beyond/$$c.nc; done    # failed cases are part of the result
 	cp data/beyond/dt_convergence/failures.json book/data/beyond/dt_convergence_failures.json
-	$(VENV)/bin/liqdem campaign book/campaigns/calibrated_length.yaml --workers $(WORKERS) $(CAMPAIGN_ARGS)
-	cp data/beyond/calibrated_length/calibrated_length.nc book/data/beyond/calibrated_length.nc
 	$(PY) -m liqdem.preparation_checks --workers $(WORKERS) --default-seeds 1,2,3 --paper-lever-arms contact_radius,overlap,length --out book/data/beyond/preparation_checks.nc
 	$(MAKE) data SCALE=paper
 	$(PY) -m liqdem.ensemble --campaigns book/campaigns --paper data/paper --out book/data/beyond

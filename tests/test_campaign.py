@@ -248,3 +248,23 @@ def test_done_values_mask_unfinished_cases_and_response_names_read_fill_values()
     assert list(done_values(r, "UC1", "void_ratio_before_shear")) == [1.0, 1.1, 1.2]
     assert response_names(done_values(r, "UC3", "response")) == ["flows", None, None]
     assert response_names([-1, np.nan, 1.0]) == [None, None, "qss_then_dilation"]
+
+
+def test_the_default_rate_check_reuses_the_robustness_samples():
+    """cyclic_rate_default.yaml is robustness.yaml's UC1-cyclic cases (seeds 1-3) with only the cap halved:
+    same sample names, so it compares N_L on the same packings."""
+    import dataclasses
+    from pathlib import Path
+
+    from liqdem import api, presets
+    from liqdem.campaign import case_kwargs
+    root = Path(__file__).resolve().parents[1] / "book" / "campaigns"
+    half, rob = load_spec(root / "cyclic_rate_default.yaml"), load_spec(root / "robustness.yaml")
+    assert half.samples == rob.samples
+    full = {pt["seed"]: presets.case(**case_kwargs(pt, rob.overrides)) for pt in rob.cases() if pt["test"] == "UC1-cyclic"}
+    for pt in half.cases():
+        c = presets.case(**case_kwargs(pt, half.overrides))
+        ref = full[pt["seed"]]
+        assert c.cyclic.inertial_number == 5e-4 and ref.cyclic.inertial_number == 1e-3
+        assert api.shared_sample_path(c, "s") == api.shared_sample_path(ref, "s")
+        assert dataclasses.replace(c.cyclic, inertial_number=ref.cyclic.inertial_number) == ref.cyclic

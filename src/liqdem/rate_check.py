@@ -1,0 +1,94 @@
+"""Does N_L of UC1-cyclic depend on the cyclic test's rate cap?
+
+The cyclic test runs its deviator servo at an inertial number I ≤ ``cyclic_inertial_number``
+(1e-3; a rate floor applies only after initial liquefaction, see :mod:`liqdem.protocols`).  Two
+campaigns rerun UC1-cyclic on the same samples with the cap halved to 5e-4:
+
+* ``book/campaigns/cyclic_rate.yaml``: the model-form study's contact_radius rows (periodic and
+  walls, the paper's μ_prep), against ``model_form_contact_radius.nc``;
+* ``book/campaigns/cyclic_rate_default.yaml``: the book's default configuration (walls, calibrated
+  μ_prep), against the robustness campaign (``robustness.nc``, seeds 1–3).
+
+If N_L is a property of the sample and not of the loading rate, halving the cap leaves it unchanged
+(within a cycle: the cycle in which the criterion is met can move by one when the path is slightly
+different).  Inputs are the combined files in ``book/data/beyond/``; a missing file gives dashes.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+
+from .campaign import done_values
+
+SEEDS = (1, 2, 3)
+
+
+def _campaign_n_l(ds, seeds=SEEDS, **sel) -> np.ndarray:
+    """(len(seeds),) N_L of UC1-cyclic in a campaign file at the coordinates ``sel`` (NaN: not done)."""
+    if ds is None:
+        return np.full(len(seeds), np.nan)
+    d = ds.sel(**{k: v for k, v in sel.items() if k in ds.dims})
+    d = d.sel(scale="quick") if "scale" in d.dims else d
+    d = d.reindex(seed=list(seeds))
+    d = d.assign(status=d["status"].fillna(2))
+    return done_values(d, "UC1-cyclic", "initial_liquefaction_cycle")
+
+
+def _robustness_n_l(ds, seeds=SEEDS) -> np.ndarray:
+    if ds is None:
+        return np.full(len(seeds), np.nan)
+    return ds["cyc_initial_liquefaction_cycle"].reindex(seed=list(seeds)).values.astype(float)
+
+
+def _load(path: Path):
+    return xr.load_dataset(path) if path.exists() else None
+
+
+def pairs(beyond) -> list[dict]:
+    """One dict per configuration: ``label``, ``full`` and ``half`` (N_L per seed of :data:`SEEDS` at
+    the cap 1e-3 and 5e-4; NaN not run, −1 no initial liquefaction within the cycles run)."""
+    beyond = Path(beyond)
+    mf, half = _load(beyond / "model_form_contact_radius.nc"), _load(beyond / "cyclic_rate.nc")
+    rob, half_d = _load(beyond / "robustness.nc"), _load(beyond / "cyclic_rate_default.nc")
+    out = [{"label": f"{b} / contact_radius, the paper's μ_prep (study row)",
+            "full": _campaign_n_l(mf, boundary=b, lever_arm="contact_radius"),
+            "half": _campaign_n_l(half, boundary=b, lever_arm="contact_radius")} for b in ("periodic", "walls")]
+    out.append({"label": "walls / contact_radius, calibrated μ_prep (the default)",
+                "full": _robustness_n_l(rob), "half": _campaign_n_l(half_d)})
+    return out
+
+
+def _fmt(x) -> str:
+    return "–" if not np.isfinite(x) else (str(int(x)) if x > 0 else "none")
+
+
+def verdict(p: dict) -> str:
+    """'same in 3 of 3 seeds', 'within one cycle in 3 of 3 seeds (shifts +1 0 0)', or what differs."""
+    both = np.isfinite(p["full"]) & np.isfinite(p["half"])
+    if not both.any():
+        return "not run yet"
+    f, h = p["full"][both], p["half"][both]
+    n = int(both.sum())
+    if np.array_equal(f, h):
+        if np.all(f <= 0):
+            return f"no initial liquefaction at either cap in {n} of {n} seeds (says nothing about the rate)"
+        return f"same in {n} of {n} seeds"
+    liq = (f > 0) & (h > 0)
+    if liq.all() and np.all(np.abs(h - f) <= 1):
+        return f"within one cycle in {n} of {n} seeds (shifts " + " ".join(f"{int(x):+d}" for x in h - f) + ")"
+    return (f"differs: {int(np.sum(f == h))} of {n} seeds the same, shifts "
+            + " ".join(f"{int(b - a):+d}" if a > 0 and b > 0 else ("→ none" if b <= 0 < a else "none →" if a <= 0 < b else "0")
+                       for a, b in zip(f, h)))
+
+
+def table(beyond) -> tuple[list[list[str]], list[str]]:
+    """(rows, header) of the book's table: per configuration and seed, N_L at both caps, and the verdict."""
+    rows = []
+    for p in pairs(beyond):
+        v = verdict(p)
+        for k, s in enumerate(SEEDS):
+            rows.append([p["label"] if k == 0 else "", s, _fmt(p["full"][k]), _fmt(p["half"][k]), v if k == 0 else ""])
+    return rows, ["configuration", "seed", "N_L at I ≤ 1e-3", "N_L at I ≤ 5e-4", "halving the cap"]
