@@ -104,7 +104,8 @@ def from_dataset(ds: xr.Dataset) -> Simulation:
         n = ds.sizes["particle"]
         walls = Walls(True, float(config["walls"]["friction"]), arr("cell"), arr("wall_position"),
                       arr("wall_velocity"), arr("wall_reference_position"), arr("wall_shear_force"),
-                      np.zeros((n, 6)), np.zeros(((n + PBLOCK - 1) // PBLOCK, NWB)), np.zeros(NWB))
+                      np.zeros((n, 6)), np.ones(n, dtype=np.int8), np.zeros(((n + PBLOCK - 1) // PBLOCK, NWB)),
+                      np.zeros(NWB))
     control = (WallControl if walls is not None else CellControl).from_dict(config["control"])
     sim = Simulation(arr("fractional_position"), arr("radius"), arr("cell"),
                      material_from_dict(config["material"]), integration_from_dict(config["integration"]),

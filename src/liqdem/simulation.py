@@ -132,7 +132,8 @@ class Simulation:
         n = radii.shape[0]
         nb = (n + PBLOCK - 1) // PBLOCK
         walls = Walls(True, float(wall_friction), container.copy(), pos, np.zeros(6), pos.copy(),
-                      np.zeros((n, 6, 3)), np.zeros((n, 6)), np.zeros((nb, NWB)), np.zeros(NWB))
+                      np.zeros((n, 6, 3)), np.zeros((n, 6)), np.ones(n, dtype=np.int8), np.zeros((nb, NWB)),
+                      np.zeros(NWB))
         s = (np.asarray(positions, dtype=np.float64) + margin) / np.diag(container)
         return cls(s, radii, container, material or Material(), it, control, walls=walls)
 
@@ -450,7 +451,8 @@ class Simulation:
                     self.contact_params)
         wl = self.walls
         if wl.active:
-            nb = wall_forces(self.particles, wl._replace(hist=wl.hist.copy()), self.contact_params, wl.friction, 0.0)
+            nb = wall_forces(self.particles, wl._replace(hist=wl.hist.copy(), touch=wl.touch.copy()),
+                             self.contact_params, wl.friction, 0.0)
             reduce_wall_blocks(wl.bsum, nb, wl.sums)
         self._forces_valid = True
 

@@ -155,6 +155,33 @@ def test_walled_restart_is_bit_identical(walled_sample, tmp_path):
     assert np.array_equal(a.walls.hist, b.walls.hist)
 
 
+def test_skipping_particles_away_from_the_walls_changes_nothing(walled_sample):
+    """The wall kernel skips a particle that touches no wall and touched none at the last evaluation
+    (``Walls.touch``): rows it skips are zero, and a run that forgets the mask every 50 steps (a full
+    pass each time, as after a restore) is bit-identical to one that keeps it."""
+    from liqdem.kernels.walls import wall_forces
+    a = from_dataset(to_dataset(walled_sample))
+    a.control = WallControl.undrained(AxisControl.strain_rate(5.0))
+    b = from_dataset(to_dataset(a))
+    a.run(600)
+    for _ in range(12):
+        b.walls.touch[:] = 1
+        b.run(50)
+    for x, y in zip([*a.particles, *a.walls[2:7]], [*b.particles, *b.walls[2:7]]):
+        assert np.array_equal(x, y)
+    wl = a.walls
+    off = wl.touch == 0
+    assert 0 < off.sum() < off.size                         # some particles touch walls, most do not
+    assert not wl.hist[off].any() and not wl.force[off].any()
+    # one more evaluation with and without the mask: the same forces, history and wall sums
+    full = wl._replace(hist=wl.hist.copy(), force=wl.force.copy(), touch=np.ones_like(wl.touch), bsum=wl.bsum.copy())
+    kept = wl._replace(hist=wl.hist.copy(), force=wl.force.copy(), touch=wl.touch.copy(), bsum=wl.bsum.copy())
+    for w in (full, kept):
+        wall_forces(a.particles, w, a.contact_params, wl.friction, a.dt)
+    for k in ("hist", "force", "touch", "bsum"):
+        assert np.array_equal(getattr(full, k), getattr(kept, k)), k
+
+
 def test_controls_refuse_the_wrong_boundary(walled_sample):
     with pytest.raises(ParameterError, match="WallControl"):
         walled_sample.control = CellControl.fixed()

@@ -197,6 +197,10 @@ class Walls(NamedTuple):
     """(N, 6, 3) shear force of each particle–wall contact (N)."""
     force: np.ndarray
     """(N, 6) force (N) and torque (N m) of the walls on each particle (last evaluation)."""
+    touch: np.ndarray
+    """(N,) int8: 0 where the particle touched no wall at the last evaluation, so its rows of ``hist``
+    and ``force`` are zero and the wall kernel may skip it while it touches none; 1 otherwise.  Set
+    to 1 wherever a state is installed (construction, restore)."""
     bsum: np.ndarray
     """(ceil(N/PBLOCK), NWB) per particle block: wall sums (see :mod:`liqdem.kernels.walls`)."""
     sums: np.ndarray
@@ -206,7 +210,7 @@ class Walls(NamedTuple):
 def no_walls() -> Walls:
     """The Walls container of a periodic specimen."""
     return Walls(False, 0.0, np.eye(3), np.zeros(6), np.zeros(6), np.zeros(6), np.zeros((0, 6, 3)),
-                 np.zeros((0, 6)), np.zeros((1, 23)), np.zeros(23))
+                 np.zeros((0, 6)), np.zeros(0, dtype=np.int8), np.zeros((1, 23)), np.zeros(23))
 
 
 def new_clock(dt: float) -> Clock:

@@ -65,12 +65,13 @@ def wall_forces(pa, wl, cp, mu_w, dt):
     """Forces of the six walls on every particle; per-block sums for the walls and the controller.
 
     ``pa`` Particles (Cartesian positions x = h·s with the fixed container cell ``wl.h``),
-    ``wl`` :class:`~liqdem.kernels.state.Walls` (reads ``pos``; updates ``hist``; writes ``force``
-    (N, 6) = force (N) and torque (N m) on each particle, and ``bsum``), ``cp`` ContactParams
+    ``wl`` :class:`~liqdem.kernels.state.Walls` (reads ``pos``; updates ``hist`` and ``touch``; writes
+    ``force`` (N, 6) = force (N) and torque (N m) on each particle, and ``bsum``; a particle with
+    ``touch`` 0 that touches no wall is skipped, its zero rows left as they are), ``cp`` ContactParams
     (E*, G, ν of the grains), ``mu_w`` wall friction (1), ``dt`` (s).  Returns the number of blocks.
     """
     s, v, w, r, minv, iinv = pa.s, pa.v, pa.w, pa.radius, pa.minv, pa.iinv
-    h, pos, hist, force, bsum = wl.h, wl.pos, wl.hist, wl.force, wl.bsum
+    h, pos, hist, force, touch, bsum = wl.h, wl.pos, wl.hist, wl.force, wl.touch, wl.bsum
     ks_fac = 4.0 * cp.shear_modulus / (2.0 - cp.poisson)
     estar = cp.estar
     n = r.shape[0]
@@ -82,6 +83,13 @@ def wall_forces(pa, wl, cp, mu_w, dt):
             x0 = h[0, 0] * s[i, 0] + h[0, 1] * s[i, 1] + h[0, 2] * s[i, 2]
             x1 = h[1, 0] * s[i, 0] + h[1, 1] * s[i, 1] + h[1, 2] * s[i, 2]
             x2 = h[2, 0] * s[i, 0] + h[2, 1] * s[i, 1] + h[2, 2] * s[i, 2]
+            # most particles touch no wall now and touched none at the last evaluation: their rows of
+            # hist and force are zero already (the invariant of ``touch``), so there is nothing to do
+            ri = r[i]
+            if (touch[i] == 0 and x0 - pos[0] >= ri and pos[1] - x0 >= ri and x1 - pos[2] >= ri
+                    and pos[3] - x1 >= ri and x2 - pos[4] >= ri and pos[5] - x2 >= ri):
+                continue
+            any_touch = False
             fx0 = fx1 = fx2 = 0.0
             tq0 = tq1 = tq2 = 0.0
             for wi in range(N_WALLS):
@@ -112,6 +120,7 @@ def wall_forces(pa, wl, cp, mu_w, dt):
                 hist[i, wi, 1] = f1
                 hist[i, wi, 2] = f2
                 if fn > 0.0:
+                    any_touch = True
                     fx0 += fn * n0 + f0
                     fx1 += fn * n1 + f1
                     fx2 += fn * n2 + f2
@@ -131,6 +140,7 @@ def wall_forces(pa, wl, cp, mu_w, dt):
             force[i, 3] = tq0
             force[i, 4] = tq1
             force[i, 5] = tq2
+            touch[i] = 1 if any_touch else 0
     return nb
 
 
