@@ -91,6 +91,8 @@ def test_rate_pairs_pair_each_sample_across_rate_factors_and_find_the_worst_chan
     assert np.isclose(pc.worst_rate_change(pairs, "walls", interior=True), 0.02)
     assert np.isnan(pc.worst_rate_change(pairs, "periodic", interior=True))
     assert np.isnan(pc.worst_rate_change(pairs, "nonexistent"))
+    assert np.isclose(pc.quarter_rate_change(pairs), 0.001) and np.isclose(pc.quarter_rate_change(pairs, True), 0.01)
+    assert np.isnan(pc.quarter_rate_change(pairs[:1]))                 # periodic: no I/4
     # the committed table: UC1 and UC3, periodic and walls, each at I and I/2
     from liqdem import figures
     f = figures.repo_root() / "book" / "data" / "beyond" / "preparation_checks.nc"

@@ -176,6 +176,15 @@ def worst_rate_change(pairs: list[dict], boundary: str, interior: bool = False) 
     return max(v) if v else float("nan")
 
 
+def quarter_rate_change(pairs: list[dict], interior: bool = False) -> float:
+    """Largest |e(I/4) − e(I/2)| (or of the interior e) over the pairs from :func:`rate_pairs` that were
+    also prepared at I/4 (``--wall-rate-factors 0.25``); NaN if none.  Halving the rate once more tells
+    a change that settles (a rate effect dying out) from one that does not."""
+    key = "e_interior" if interior else "e"
+    v = [abs(p[key][0.25] - p[key][0.5]) for p in pairs if 0.25 in p[key]]
+    return max(v) if v else float("nan")
+
+
 def run(jobs: list[Job], work: Path, out: Path, workers: int = 2, quiet: bool = False, runner=None) -> Path:
     """Run ``jobs`` on ``workers`` processes (one numba thread each) and write the table to ``out``.
 
