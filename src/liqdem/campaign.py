@@ -92,6 +92,14 @@ def response_names(codes) -> list:
     return [RESPONSES[int(c)] if np.isfinite(c) and c >= 0 else None for c in np.asarray(codes, float)]
 
 
+def liquefied_n_l(n_l):
+    """N_L of the seeds that liquefied, from per-seed values (−1: none within the cycle limit, NaN:
+    not run), as a float array: a seed without liquefaction is not a number of cycles."""
+    import numpy as np
+    nl = np.asarray(n_l, float)
+    return nl[np.isfinite(nl) & (nl > 0)]
+
+
 def is_done(case_dir: Path, kw: dict) -> bool:
     """True if ``case_dir/<test>.nc`` validates and was made with this configuration."""
     from .presets import case

@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .campaign import RESPONSES, done_values, response_names
+from .campaign import RESPONSES, done_values, liquefied_n_l, response_names
 
 REFERENCE = 0.2
 """The factor of today's default (:class:`liqdem.params.Integration` ``dt_fraction``)."""
@@ -47,14 +47,8 @@ def rows(ds) -> list[dict]:
     return out
 
 
-def _liquefied(nl: np.ndarray) -> np.ndarray:
-    """N_L of the seeds that liquefied (a seed without liquefaction, −1, is not a number of cycles)."""
-    nl = np.asarray(nl, float)
-    return nl[np.isfinite(nl) & (nl > 0)]
-
-
 def _values(row: dict, name: str) -> np.ndarray:
-    v = _liquefied(row[name]) if name == "n_l" else np.asarray(row[name], float)
+    v = liquefied_n_l(row[name]) if name == "n_l" else np.asarray(row[name], float)
     return v[np.isfinite(v)]
 
 
@@ -84,9 +78,9 @@ def compare(dt_rows: list[dict], reference: float = REFERENCE) -> list[dict]:
             else:
                 within.append(bool(abs(shift) <= sd) if np.isfinite(shift) and np.isfinite(sd) else None)
         # a liquefying seed against one that does not: compare the counts too
-        c["liquefied"] = int(_liquefied(r["n_l"]).size)
+        c["liquefied"] = int(liquefied_n_l(r["n_l"]).size)
         counts_ok = (all(abs(c["counts"][x] - ref["response_UC3"].count(x)) <= 1 for x in RESPONSES)
-                     and abs(c["liquefied"] - _liquefied(ref["n_l"]).size) <= 1)
+                     and abs(c["liquefied"] - liquefied_n_l(ref["n_l"]).size) <= 1)
         c["failed"] = r.get("failed", 0)
         if c["failed"]:
             c["safe"] = False           # a case that fails at this factor (e.g. a preparation that does not converge)

@@ -20,7 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .campaign import done_values, response_names
+from .campaign import done_values, liquefied_n_l, response_names
 from .paper import TABLE1
 
 SAMPLES = ("UC1", "UC2", "UC3")
@@ -287,8 +287,7 @@ def behaviour(r: dict) -> str:
 
 def mean_n_l(r: dict) -> float:
     """Seed mean of a row's N_L over the seeds that liquefied; NaN if none did (or none ran)."""
-    nl = np.asarray(r["n_l"], float)
-    hit = nl[np.isfinite(nl) & (nl > 0)]
+    hit = liquefied_n_l(r["n_l"])
     return float(hit.mean()) if hit.size else np.nan
 
 
