@@ -21,6 +21,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
+from . import study
 from .campaign import done_values
 
 SEEDS = (1, 2, 3)
@@ -61,10 +62,6 @@ def pairs(beyond) -> list[dict]:
     return out
 
 
-def _fmt(x) -> str:
-    return "–" if not np.isfinite(x) else (str(int(x)) if x > 0 else "none")
-
-
 def verdict(p: dict) -> str:
     """'same in 3 of 3 seeds', 'within one cycle in 3 of 3 seeds (shifts +1 0 0)', or what differs."""
     both = np.isfinite(p["full"]) & np.isfinite(p["half"])
@@ -90,5 +87,6 @@ def table(beyond) -> tuple[list[list[str]], list[str]]:
     for p in pairs(beyond):
         v = verdict(p)
         for k, s in enumerate(SEEDS):
-            rows.append([p["label"] if k == 0 else "", s, _fmt(p["full"][k]), _fmt(p["half"][k]), v if k == 0 else ""])
+            rows.append([p["label"] if k == 0 else "", s, study.fmt_cycle(p["full"][k]),
+                         study.fmt_cycle(p["half"][k]), v if k == 0 else ""])
     return rows, ["configuration", "seed", "N_L at I ≤ 1e-3", "N_L at I ≤ 5e-4", "halving the cap"]

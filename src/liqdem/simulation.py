@@ -90,6 +90,11 @@ class Simulation:
         self.walls = no_walls() if walls is None else walls
         if self.walls.active and self.walls.hist.shape[0] != n:
             raise ParameterError(f"walls: per-particle arrays must have {n} rows")
+        if self.walls.active:
+            # every particle is evaluated at the first wall evaluation: the skip mask (Walls.touch) is
+            # set here, whatever the installer passed, so a restored or hand-built state cannot skip a
+            # particle whose rows of wall history are not zero
+            self.walls = self.walls._replace(touch=np.ones(n, dtype=np.int8))
         self.control = control if control is not None else (WallControl.fixed() if self.walls.active
                                                             else CellControl())
         self.clock.values[T_DT] = integration.dt if integration.dt is not None else self.reference_dt()

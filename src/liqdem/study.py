@@ -269,10 +269,14 @@ def _fmt_distance(r: dict) -> str:
     return f"{r['distance']:.3f} ({r['distance_scale']})"
 
 
+def fmt_cycle(x) -> str:
+    """One N_L: '10', '–' (not run) or 'none' (no initial liquefaction within the cycle limit, stored as 0)."""
+    return "–" if not np.isfinite(x) else (str(int(x)) if x > 0 else "none")
+
+
 def fmt_n_l(r: dict) -> str:
-    """N_L per seed: '10 8 –' (– not run, 'none' no initial liquefaction within the cycle limit)."""
-    return " ".join(str(int(x)) if np.isfinite(x) and x > 0 else ("–" if not np.isfinite(x) else "none")
-                    for x in r["n_l"])
+    """N_L per seed: '10 8 –', each as :func:`fmt_cycle`."""
+    return " ".join(fmt_cycle(x) for x in r["n_l"])
 
 
 def behaviour(r: dict) -> str:

@@ -182,6 +182,22 @@ def test_skipping_particles_away_from_the_walls_changes_nothing(walled_sample):
         assert np.array_equal(getattr(full, k), getattr(kept, k)), k
 
 
+def test_an_installed_wall_state_is_evaluated_in_full_whatever_mask_it_carries(walled_sample):
+    """The skip mask is the simulation's business: a Walls state handed in with a mask of zeros (as a
+    hand-built or restored state might carry) is set to 1 on installation, so no particle whose rows
+    of wall force or history are not zero can be skipped."""
+    from liqdem.simulation import Simulation
+    a = from_dataset(to_dataset(walled_sample))
+    a.control = WallControl.undrained(AxisControl.strain_rate(5.0))
+    a.run(600)
+    assert a.walls.force.any() and not a.walls.touch.all()
+    zeroed = a.walls._replace(touch=np.zeros_like(a.walls.touch))
+    p = a.particles
+    b = Simulation(p.s.copy(), p.radius.copy(), a.cell.h.copy(), a.material, a.integration, a.control,
+                   v=p.v.copy(), w=p.w.copy(), walls=zeroed)
+    assert b.walls.touch.all() and not zeroed.touch.any()
+
+
 def test_controls_refuse_the_wrong_boundary(walled_sample):
     with pytest.raises(ParameterError, match="WallControl"):
         walled_sample.control = CellControl.fixed()

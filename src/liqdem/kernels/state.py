@@ -199,8 +199,8 @@ class Walls(NamedTuple):
     """(N, 6) force (N) and torque (N m) of the walls on each particle (last evaluation)."""
     touch: np.ndarray
     """(N,) int8: 0 where the particle touched no wall at the last evaluation, so its rows of ``hist``
-    and ``force`` are zero and the wall kernel may skip it while it touches none; 1 otherwise.  Set
-    to 1 wherever a state is installed (construction, restore)."""
+    and ``force`` are zero and the wall kernel may skip it while it touches none; 1 otherwise.
+    :class:`~liqdem.simulation.Simulation` sets it to 1 wherever a state is installed."""
     bsum: np.ndarray
     """(ceil(N/PBLOCK), NWB) per particle block: wall sums (see :mod:`liqdem.kernels.walls`)."""
     sums: np.ndarray
