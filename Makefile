@@ -130,7 +130,7 @@ beyond: $(STAMP)
 	  $(VENV)/bin/liqdem campaign book/campaigns/$$c.yaml --workers $(WORKERS) $(CAMPAIGN_ARGS); \
 	  cp data/beyond/$$c/$$c.nc book/data/beyond/$$c.nc; done    # failed cases are part of the result
 	cp data/beyond/dt_convergence/failures.json book/data/beyond/dt_convergence_failures.json
-	$(PY) -m liqdem.preparation_checks --workers $(WORKERS) --default-seeds 1,2,3 --paper-lever-arms contact_radius,overlap,length --out book/data/beyond/preparation_checks.nc
+	$(PY) -m liqdem.preparation_checks --workers $(WORKERS) --rate-seeds 1,2,3 --wall-rate-factors 0.25 --default-seeds 1,2,3 --paper-lever-arms contact_radius,overlap,length --out book/data/beyond/preparation_checks.nc
 	$(MAKE) data SCALE=paper
 	$(PY) -m liqdem.ensemble --campaigns book/campaigns --paper data/paper --out book/data/beyond
 

@@ -91,11 +91,48 @@ def test_rate_pairs_pair_each_sample_across_rate_factors_and_find_the_worst_chan
     assert np.isclose(pc.worst_rate_change(pairs, "walls", interior=True), 0.02)
     assert np.isnan(pc.worst_rate_change(pairs, "periodic", interior=True))
     assert np.isnan(pc.worst_rate_change(pairs, "nonexistent"))
-    assert np.isclose(pc.quarter_rate_change(pairs), 0.001) and np.isclose(pc.quarter_rate_change(pairs, True), 0.01)
-    assert np.isnan(pc.quarter_rate_change(pairs[:1]))                 # periodic: no I/4
+    assert np.isclose(walls["e"][0.25] - walls["e"][0.5], 0.001) and 0.25 not in per["e"]   # periodic: no I/4
     # the committed table: UC1 and UC3, periodic and walls, each at I and I/2
     from liqdem import figures
     f = figures.repo_root() / "book" / "data" / "beyond" / "preparation_checks.nc"
     with xr.open_dataset(f) as ds:
         committed = pc.rate_pairs(ds.load())
-    assert len(committed) == 4 and {p["boundary"] for p in committed} == {"periodic", "walls"}
+    assert len(committed) == 12 and {p["boundary"] for p in committed} == {"periodic", "walls"}
+    assert {p["seed"] for p in committed} == {1, 2, 3}
+    assert all(0.25 in p["e"] for p in committed if p["boundary"] == "walls")
+
+
+def test_seed_mean_changes_judge_the_rate_on_the_ensemble():
+    nan = float("nan")
+    rows = []
+    # walls UC1: e(I/2) - e(I) = +0.006, -0.004, +0.001 over seeds 1-3 (mean +0.001); seed 1 also at I/4
+    for seed, e1, e2, i1, i2 in ((1, 0.760, 0.766, 0.66, 0.68), (2, 0.765, 0.761, 0.67, 0.66),
+                                 (3, 0.762, 0.763, 0.65, 0.66)):
+        rows += [_row(pc.Job("rate", "UC1", "walls", seed, "quick", "contact_radius", 1.0), e1, i1, 100),
+                 _row(pc.Job("rate", "UC1", "walls", seed, "quick", "contact_radius", 0.5), e2, i2, 200)]
+    rows.append(_row(pc.Job("rate", "UC1", "walls", 1, "quick", "contact_radius", 0.25), 0.770, 0.70, 400))
+    rows += [_row(pc.Job("rate", "UC3", "periodic", 1, "quick", "contact_radius", f), e, nan, 100)
+             for f, e in ((1.0, 0.745), (0.5, 0.744))]
+    pairs = pc.rate_pairs(pc.table(rows))
+    groups = pc.seed_mean_changes(pairs)
+    assert [(g["sample"], g["boundary"], g["seeds"]) for g in groups] == [("UC1", "walls", [1, 2, 3]),
+                                                                          ("UC3", "periodic", [1])]
+    walls, per = groups
+    assert list(walls["shift"]) == [0.5]                     # I/4 only in seed 1: not a seed mean
+    assert np.isclose(walls["shift"][0.5], 0.001)
+    assert np.isclose(walls["sem"][0.5], np.std([0.006, -0.004, 0.001], ddof=1) / np.sqrt(3))
+    assert np.isclose(walls["scatter"], np.std([0.760, 0.765, 0.762], ddof=1))
+    assert np.isclose(per["shift"][0.5], -0.001) and np.isnan(per["sem"][0.5]) and np.isnan(per["scatter"])
+    assert np.isclose(pc.worst_mean_shift(groups, "walls"), 0.001)
+    assert np.isclose(pc.worst_mean_shift(groups, "periodic"), 0.001)
+    assert np.isnan(pc.worst_mean_shift(groups, "nonexistent"))
+    inner = pc.seed_mean_changes(pairs, interior=True)       # periodic samples have no interior
+    assert [g["boundary"] for g in inner] == ["walls"] and np.isclose(inner[0]["shift"][0.5], 0.02 / 3)
+
+
+def test_a_rate_effect_keeps_its_sign_and_grows_as_the_rate_falls():
+    g = {"shift": {0.5: 0.002, 0.25: 0.005}}
+    assert pc.grows_as_rate_falls(g) is True
+    assert pc.grows_as_rate_falls({"shift": {0.5: 0.0097, 0.25: 0.0026}}) is False     # shrinks
+    assert pc.grows_as_rate_falls({"shift": {0.5: 0.0054, 0.25: -0.0068}}) is False    # changes sign
+    assert pc.grows_as_rate_falls({"shift": {0.5: 0.002}}) is None

@@ -176,12 +176,51 @@ def worst_rate_change(pairs: list[dict], boundary: str, interior: bool = False) 
     return max(v) if v else float("nan")
 
 
-def quarter_rate_change(pairs: list[dict], interior: bool = False) -> float:
-    """Largest |e(I/4) − e(I/2)| (or of the interior e) over the pairs from :func:`rate_pairs` that were
-    also prepared at I/4 (``--wall-rate-factors 0.25``); NaN if none.  Halving the rate once more tells
-    a change that settles (a rate effect dying out) from one that does not."""
+def seed_mean_changes(pairs: list[dict], interior: bool = False) -> list[dict]:
+    """The rate check judged on the seed ensemble: the pairs from :func:`rate_pairs` grouped by sample,
+    boundary and lever arm, one dict per group with ``seeds``, and per rate factor ``f`` < 1 that every
+    seed of the group was prepared at: ``shift[f]``, the seed mean of e(f·I) − e(I) (or of the interior
+    e), ``sem[f]``, its standard error (sample standard deviation / √n; NaN for one seed), and
+    ``scatter``, the sample standard deviation of e(I) over the seeds.  One
+    packing is one draw of a chaotic system, so a rate effect is what moves the seed mean; the scatter of
+    a single seed's change is what ``sem`` measures.  Groups without the interior value are left out when
+    ``interior``."""
+    import numpy as np
     key = "e_interior" if interior else "e"
-    v = [abs(p[key][0.25] - p[key][0.5]) for p in pairs if 0.25 in p[key]]
+    groups: dict = {}
+    for p in pairs:
+        if interior and np.isnan(p[key][1.0]):
+            continue
+        groups.setdefault((p["sample"], p["boundary"], p["lever_arm"]), []).append(p)
+    out = []
+    for (sample, boundary, arm), ps in sorted(groups.items()):
+        factors = sorted(set.intersection(*(set(p[key]) for p in ps)) - {1.0}, reverse=True)
+        shift, sem = {}, {}
+        e_full = np.array([p[key][1.0] for p in ps])
+        for f in factors:
+            d = np.array([p[key][f] - p[key][1.0] for p in ps])
+            shift[f] = float(d.mean())
+            sem[f] = float(d.std(ddof=1) / np.sqrt(d.size)) if d.size > 1 else float("nan")
+        out.append({"sample": sample, "boundary": boundary, "lever_arm": arm,
+                    "seeds": [p["seed"] for p in ps], "shift": shift, "sem": sem,
+                    "scatter": float(e_full.std(ddof=1)) if e_full.size > 1 else float("nan")})
+    return out
+
+
+def grows_as_rate_falls(group: dict) -> bool | None:
+    """Whether a group's seed-mean shift (from :func:`seed_mean_changes`) keeps one sign and grows in
+    size at every slower rate, as a rate effect would; None with fewer than two slower rates."""
+    fs = sorted(group["shift"], reverse=True)
+    if len(fs) < 2:
+        return None
+    d = [group["shift"][f] for f in fs]
+    return bool(all(x * d[0] > 0 for x in d) and all(abs(b) >= abs(a) for a, b in zip(d, d[1:])))
+
+
+def worst_mean_shift(groups: list[dict], boundary: str) -> float:
+    """Largest |seed-mean shift| of the ``boundary``'s groups from :func:`seed_mean_changes`, over every
+    slower rate; NaN if none."""
+    v = [abs(x) for g in groups if g["boundary"] == boundary for x in g["shift"].values()]
     return max(v) if v else float("nan")
 
 
