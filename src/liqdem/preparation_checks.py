@@ -181,10 +181,9 @@ def seed_mean_changes(pairs: list[dict], interior: bool = False) -> list[dict]:
     boundary and lever arm, one dict per group with ``seeds``, and per rate factor ``f`` < 1 that every
     seed of the group was prepared at: ``shift[f]``, the seed mean of e(f·I) − e(I) (or of the interior
     e), ``sem[f]``, its standard error (sample standard deviation / √n; NaN for one seed), and
-    ``scatter``, the sample standard deviation of e(I) over the seeds.  One
-    packing is one draw of a chaotic system, so a rate effect is what moves the seed mean; the scatter of
-    a single seed's change is what ``sem`` measures.  Groups without the interior value are left out when
-    ``interior``."""
+    ``scatter``, the sample standard deviation of e(I) over the seeds.  One packing is one draw of a
+    chaotic system, so a rate effect is what moves the seed mean, and ``sem`` says how well three or so
+    seeds know it.  Groups without the interior value are left out when ``interior``."""
     import numpy as np
     key = "e_interior" if interior else "e"
     groups: dict = {}
