@@ -415,7 +415,7 @@ def build_parser():
     ap.add_argument('--sizes', default=None,
                     help='comma-separated particle numbers: 2000, 13528 (shipped packings) and 54112 (the 13528 '
                          'cell tiled 2x2x1, exact for a periodic packing; 50000 is accepted as an alias; ours only '
-                         'unless --peers-large) (default: 2000,13528)')
+                         'unless --peers-large) (default: 2000,13528,54112)')
     ap.add_argument('--threads', default=None,
                     help='comma-separated thread counts: YADE -jT, LIGGGHTS mpirun -np T (serial binary for T=1), '
                          'ours NUMBA_NUM_THREADS=T (default: 1,2)')
@@ -466,7 +466,7 @@ def main(argv=None):
         a.steps = a.steps or 500
         a.repeats = a.repeats or 1
         a.retries = 0 if a.retries is None else a.retries
-    a.sizes = a.sizes or '2000,13528'
+    a.sizes = a.sizes or '2000,13528,54112'
     a.threads = a.threads or '1,2'
     a.steps = a.steps or 2000
     a.repeats = a.repeats or 3
