@@ -93,7 +93,7 @@ class Simulation:
         if self.walls.active:
             # every particle is evaluated at the first wall evaluation: the skip mask (Walls.touch) is
             # set here, whatever the installer passed, so a restored or hand-built state cannot skip a
-            # particle whose rows of wall history are not zero
+            # particle whose rows of wall force or history are not zero
             self.walls = self.walls._replace(touch=np.ones(n, dtype=np.int8))
         self.control = control if control is not None else (WallControl.fixed() if self.walls.active
                                                             else CellControl())

@@ -270,7 +270,7 @@ def _fmt_distance(r: dict) -> str:
 
 
 def fmt_cycle(x) -> str:
-    """One N_L: '10', '–' (not run) or 'none' (no initial liquefaction within the cycle limit, stored as 0)."""
+    """One N_L: '10', '–' (not run) or 'none' (no initial liquefaction within the cycle limit, stored as a value ≤ 0)."""
     return "–" if not np.isfinite(x) else (str(int(x)) if x > 0 else "none")
 
 
