@@ -29,3 +29,20 @@ def hertz_force(overlap, r1=R, r2=R, material=None):
     m = material or Material()
     rstar = r1 * r2 / (r1 + r2)
     return 4.0 / 3.0 * m.effective_modulus * np.sqrt(rstar) * overlap ** 1.5
+
+
+def assert_load_state_is_measure(sim, chunks=6, chunk=150):
+    """Under the control ``sim`` carries, :meth:`~liqdem.simulation.Simulation.load_state` (what the test
+    loops decide on) equals the same fields of :meth:`~liqdem.simulation.Simulation.measure` bit for bit
+    after each of ``chunks`` runs, whichever of the two is called first."""
+    for k in range(chunks):
+        sim.run(chunk)
+        if k % 2:
+            s = sim.load_state()
+            m = sim.measure()
+        else:
+            m = sim.measure()
+            s = sim.load_state()
+        for f in ("p", "q", "axial_strain", "shear_strain"):
+            assert getattr(s, f) == getattr(m, f), f
+    assert m.axial_strain > 0.0 and m.q != 0.0

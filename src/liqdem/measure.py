@@ -67,14 +67,15 @@ class Measurements:
         return d
 
 
-def contact_arrays(sim):
+def contact_arrays(sim, status: bool = True):
     """Contacts with F_n > 0 of the last force evaluation.
 
     Returns a dict of arrays over contacts: ``i``, ``j`` (int32), ``fn`` (N), ``force_i`` (C, 3) total
     force on i (N), ``ft`` (C, 3) tangential force on i (N), ``branch`` (C, 3) d = x_j − x_i (m),
     ``mr`` (C, 3) rolling moment on i (N m), ``status`` (int8: bit 0 sliding, bit 1 rolling at its limit,
     from the stored state: :func:`limit_status`),
-    ``pair`` (index into the list).
+    ``pair`` (index into the list).  ``status=False`` leaves ``status`` out (the other arrays are the
+    same, bit for bit).
     """
     sim.refresh_forces()
     pl, sc = sim.pairs, sim.scratch
@@ -87,7 +88,8 @@ def contact_arrays(sim):
     d = ds @ sim.h.T
     c = {"pair": pair, "i": i, "j": j.astype(np.int32), "fn": sc.pfn[pair], "force_i": sc.pf[pair, :3],
          "ft": pl.hist[pair, :3], "mr": pl.hist[pair, 3:], "branch": d}
-    c["status"] = limit_status(sim, c)
+    if status:
+        c["status"] = limit_status(sim, c)
     return c
 
 
@@ -235,16 +237,41 @@ def coordination(n: int, c) -> tuple[int, float, float]:
     return nc, z, zm
 
 
+@dataclass(frozen=True)
+class LoadState:
+    """What a test loop decides on at each check (SI units; compression positive): p', q (Pa), the axial
+    and the shear strain γ = ε_a − ε_r (–).  Each field equals the same field of :func:`measure` at the
+    same state, bit for bit (both come from :func:`_invariants`)."""
+
+    p: float
+    q: float
+    axial_strain: float
+    shear_strain: float
+
+
+def _invariants(sig, eps) -> tuple[float, float, float, float, float]:
+    """(p', q, σ_r, ε_a, ε_r) of the stress ``sig`` (3, 3) and the strain ``eps`` (3,), axial = z."""
+    p = float(np.trace(sig) / 3.0)
+    s_r = 0.5 * (sig[0, 0] + sig[1, 1])
+    q = float(sig[2, 2] - s_r)
+    return p, q, float(s_r), float(eps[2]), float(0.5 * (eps[0] + eps[1]))
+
+
+def load_state(sim) -> LoadState:
+    """The :class:`LoadState` of the current state: the contact stress alone (for walls the wall sums,
+    for a periodic cell the Love–Weber sum without the contacts' status bits), at a small part of the
+    cost of :func:`measure`."""
+    sig = stress_tensor(sim) if sim.walls.active else stress_tensor(sim, contact_arrays(sim, status=False))
+    p, q, _, e_a, e_r = _invariants(sig, sim.strain)
+    return LoadState(p=p, q=q, axial_strain=e_a, shear_strain=e_a - e_r)
+
+
 def measure(sim) -> Measurements:
     c = contact_arrays(sim)
     sig = stress_tensor(sim, c)
     ksig = kinetic_stress(sim)
-    p = float(np.trace(sig) / 3.0)
-    s_r = 0.5 * (sig[0, 0] + sig[1, 1])
-    q = float(sig[2, 2] - s_r)
+    p, q, s_r, e_a, e_r = _invariants(sig, sim.strain)
     eps = sim.strain
-    e_a = float(eps[2])
-    e_r = float(0.5 * (eps[0] + eps[1]))
     nc, z, zm = coordination(sim.n_particles, c)
     fn = c["fn"]
     if nc > 0:

@@ -484,8 +484,17 @@ class Simulation:
     def measure(self):
         """All measurements of :class:`liqdem.measure.Measurements` for the current state."""
         from .measure import measure
+        return self._timed_measurement(measure)
+
+    def load_state(self):
+        """p', q and the strains of the current state (:class:`liqdem.measure.LoadState`): what the test
+        loops decide on, equal bit for bit to the same fields of :meth:`measure`, at a small part of its cost."""
+        from .measure import load_state
+        return self._timed_measurement(load_state)
+
+    def _timed_measurement(self, fn):
         t0, nl0 = time.perf_counter(), self.wall.neighbour_list
         try:
-            return measure(self)
+            return fn(self)
         finally:  # a rebuild triggered by the measurement counts as neighbour_list only
             self.wall.measurement += time.perf_counter() - t0 - (self.wall.neighbour_list - nl0)

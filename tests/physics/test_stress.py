@@ -18,7 +18,7 @@ from liqdem.measure import contact_arrays
 from liqdem.params import Integration, Material
 from liqdem.simulation import Simulation
 
-from ..helpers import R, hertz_force
+from ..helpers import R, assert_load_state_is_measure, hertz_force
 
 
 # ---------------------------------------------------------------------------------------- Love–Weber
@@ -56,6 +56,12 @@ def test_servo_stress_equals_measured_stress(sample):
     # at rest the two agree far better than the 1 % asked for
     assert sample.last_p == pytest.approx(m.p, rel=1e-6)
     assert sample.last_q == pytest.approx(m.q, abs=1e-6 * m.p)
+
+
+def test_load_state_equals_measure_periodic(sample):
+    sample.reset_strain_origin()
+    sample.control = CellControl.undrained(AxisControl.strain_rate(20.0))
+    assert_load_state_is_measure(sample)
 
 
 # ---------------------------------------------------------------------------------------- Thornton FCC

@@ -13,6 +13,8 @@ from liqdem.measure import kinetic_energy, love_weber, wall_stresses
 from liqdem.params import Integration, Material, ParameterError
 from liqdem.simulation import Simulation
 
+from ..helpers import assert_load_state_is_measure
+
 R = 0.086e-3
 L = 12 * R
 FIXED = WallControl.fixed()
@@ -126,6 +128,13 @@ def test_wall_stress_equals_love_weber_sum_with_wall_contacts(walled_sample):
     np.testing.assert_allclose(np.diag(sig_lw), np.diag(sig_walls), rtol=5e-3)
     assert m.p == pytest.approx(100e3, rel=6e-3)
     assert m.p_love_weber == pytest.approx(m.p, rel=5e-3)
+
+
+def test_load_state_equals_measure_walls(walled_sample):
+    sim = from_dataset(to_dataset(walled_sample))
+    sim.reset_strain_origin()
+    sim.control = WallControl.undrained(AxisControl.strain_rate(20.0))
+    assert_load_state_is_measure(sim)
 
 
 def test_undrained_walls_keep_the_volume(walled_sample):

@@ -223,7 +223,8 @@ def run_monotonic(sim, cfg: MonotonicConfig, *, checkpoint_to=None, checkpoint_e
     """Run the monotonic test on a prepared ``sim``; returns (sim, recorder, :class:`MonotonicState`).
 
     ``checkpoint_to`` is the final output path (checkpoints sit beside it); with ``resume``
-    an existing checkpoint pair is continued.  ``progress(fraction, measurements)`` is optional.
+    an existing checkpoint pair is continued.  ``progress(fraction, load_state)`` is optional; it gets the
+    :class:`liqdem.measure.LoadState` (p', q, strains) of each check.
     """
     restored = _restore(checkpoint_to, resume, MonotonicState)
     if restored:
@@ -241,9 +242,10 @@ def run_monotonic(sim, cfg: MonotonicConfig, *, checkpoint_to=None, checkpoint_e
     ck = _Checkpointer(checkpoint_to, checkpoint_every_s, seed)
     while not state.end:
         stopped = _advance_to_check(sim, cfg.check_every, ("axial_strain_above", cfg.axial_strain_max))
-        m = sim.measure()
-        liquefied = m.p < cfg.p_liquefied
-        if stopped or liquefied or m.axial_strain - state.last_ea >= cfg.record_strain:
+        s = sim.load_state()          # decisions on p', q, strains; the full measurement only to record
+        liquefied = s.p < cfg.p_liquefied
+        if stopped or liquefied or s.axial_strain - state.last_ea >= cfg.record_strain:
+            m = sim.measure()
             rec.record(m)
             state.last_ea = m.axial_strain
             state.next_snap = _snap(sim, rec, m, cfg.snapshot_shear_strains, state.next_snap)
@@ -254,7 +256,7 @@ def run_monotonic(sim, cfg: MonotonicConfig, *, checkpoint_to=None, checkpoint_e
             if rec.snap_records[-1:] != [len(rec) - 1]:
                 rec.snapshot(sim)
         if progress is not None:
-            progress(min(1.0, m.axial_strain / cfg.axial_strain_max), m)
+            progress(min(1.0, s.axial_strain / cfg.axial_strain_max), s)
         ck.maybe(sim, rec, state)
     return sim, rec, state
 
@@ -277,6 +279,7 @@ def run_cyclic(sim, cfg: CyclicConfig, *, checkpoint_to=None, checkpoint_every_s
     """Run the stress-controlled cyclic test; returns (sim, recorder, :class:`CyclicState`).
 
     The state holds the per-cycle table and ``initial_liquefaction_cycle`` (−1 if none).
+    ``progress(cycle, load_state)`` is optional; it gets the :class:`liqdem.measure.LoadState` of each check.
     """
     restored = _restore(checkpoint_to, resume, CyclicState)
     if restored:
@@ -295,12 +298,12 @@ def run_cyclic(sim, cfg: CyclicConfig, *, checkpoint_to=None, checkpoint_every_s
     while not state.end:
         sign = state.sign
         reached = _advance_to_check(sim, cfg.check_every, wave.stop(sign))
-        m = sim.measure()
+        m = sim.load_state()          # decisions on p', q, strains; the full measurement only to record
         last = {k: rec.rows[k][-1] for k in ("axial_strain", "q", "p")}
         if (reached or abs(m.axial_strain - last["axial_strain"]) >= cfg.record_strain
                 or abs(m.q - last["q"]) >= cfg.record_stress or abs(m.p - last["p"]) >= cfg.record_stress
                 or abs(m.axial_strain) > cfg.axial_strain_limit):
-            rec.record(m, cycle=state.cycle, q_target=sign * cfg.q_amplitude)
+            rec.record(sim.measure(), cycle=state.cycle, q_target=sign * cfg.q_amplitude)
         state.ea_max = max(state.ea_max, m.axial_strain)
         state.ea_min = min(state.ea_min, m.axial_strain)
         state.p_min = min(state.p_min, m.p)
