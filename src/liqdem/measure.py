@@ -12,6 +12,9 @@ All quantities are computed from the pair outputs of the last force evaluation
 * fn_mean, fn_cov = std/mean (population) over contacts with F_n > 0.
 * unbalanced-force ratio = mean_i |F_net,i| / mean_c |f^c|.
 * inertial number I = |ε̇_a|·d50·√(ρ_eff/p') with ρ_eff the (scaled) particle density.
+
+:func:`measure` gives all of them (one record of a test history); :func:`load_state` gives only p', q
+and the strains, the same bits at a small part of the cost (what the test loops decide on between records).
 """
 
 from __future__ import annotations
@@ -270,8 +273,8 @@ def measure(sim) -> Measurements:
     c = contact_arrays(sim)
     sig = stress_tensor(sim, c)
     ksig = kinetic_stress(sim)
-    p, q, s_r, e_a, e_r = _invariants(sig, sim.strain)
     eps = sim.strain
+    p, q, s_r, e_a, e_r = _invariants(sig, eps)
     nc, z, zm = coordination(sim.n_particles, c)
     fn = c["fn"]
     if nc > 0:
