@@ -238,7 +238,10 @@ def run_case(c: Case, out_dir, *, resume=False, restart=False, restart_on_mismat
     ``resume`` continues a checkpoint of this very run (else :class:`RunRefused`, or, with
     ``restart_on_mismatch``, a fresh start); ``restart`` discards any checkpoint first.  A sample whose
     preparation did not converge is refused unless ``allow_unconverged``.  Temporary files that killed
-    processes left in ``out_dir`` are removed.
+    processes left in ``out_dir`` are removed.  Optional progress callbacks (the CLI's bars):
+    ``progress_prepare(stage, steps, measurements)`` with a :class:`liqdem.measure.Measurements`, and
+    ``progress_test(fraction, state)`` (monotonic; the fraction of axial_strain_max reached) or
+    ``progress_test(cycle, state)`` (cyclic) with a :class:`liqdem.measure.LoadState` (p', q, strains).
     """
     check_case(c)
     out_dir = Path(out_dir)
