@@ -298,21 +298,21 @@ def run_cyclic(sim, cfg: CyclicConfig, *, checkpoint_to=None, checkpoint_every_s
     while not state.end:
         sign = state.sign
         reached = _advance_to_check(sim, cfg.check_every, wave.stop(sign))
-        m = sim.load_state()          # decisions on p', q, strains; the full measurement only to record
+        s = sim.load_state()          # decisions on p', q, strains; the full measurement only to record
         last = {k: rec.rows[k][-1] for k in ("axial_strain", "q", "p")}
-        if (reached or abs(m.axial_strain - last["axial_strain"]) >= cfg.record_strain
-                or abs(m.q - last["q"]) >= cfg.record_stress or abs(m.p - last["p"]) >= cfg.record_stress
-                or abs(m.axial_strain) > cfg.axial_strain_limit):
+        if (reached or abs(s.axial_strain - last["axial_strain"]) >= cfg.record_strain
+                or abs(s.q - last["q"]) >= cfg.record_stress or abs(s.p - last["p"]) >= cfg.record_stress
+                or abs(s.axial_strain) > cfg.axial_strain_limit):
             rec.record(sim.measure(), cycle=state.cycle, q_target=sign * cfg.q_amplitude)
-        state.ea_max = max(state.ea_max, m.axial_strain)
-        state.ea_min = min(state.ea_min, m.axial_strain)
-        state.p_min = min(state.p_min, m.p)
+        state.ea_max = max(state.ea_max, s.axial_strain)
+        state.ea_min = min(state.ea_min, s.axial_strain)
+        state.p_min = min(state.p_min, s.p)
         if reached and cfg.snapshot_every_reversal:
             rec.snapshot(sim)
         if not state.rate_floor and state.liquefied_now(cfg):
             state.rate_floor = True  # initial liquefaction: from here on the rate floor holds
             sim.control = wave.control(state.sign, floor=True)
-        if abs(m.axial_strain) > cfg.axial_strain_limit:
+        if abs(s.axial_strain) > cfg.axial_strain_limit:
             state.close_cycle(cfg)
             state.end = "axial_strain_limit"
         elif reached and sign > 0:
@@ -328,10 +328,10 @@ def run_cyclic(sim, cfg: CyclicConfig, *, checkpoint_to=None, checkpoint_every_s
             else:
                 state.cycle += 1
                 state.sign = 1
-                state.ea_max = state.ea_min = m.axial_strain
-                state.p_min = m.p
+                state.ea_max = state.ea_min = s.axial_strain
+                state.p_min = s.p
                 sim.control = wave.control(1, floor=state.rate_floor)
         if progress is not None:
-            progress(state.cycle, m)
+            progress(state.cycle, s)
         ck.maybe(sim, rec, state)
     return sim, rec, state
