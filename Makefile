@@ -46,7 +46,8 @@ help:
 	@echo "  make data        run all simulations: liqdem run all --scale SCALE --out data/SCALE"
 	@echo "  make book-only   build the book from the data already in data/SCALE"
 	@echo "  make beyond      run the campaigns of book/campaigns/ (seeds, CSR curve, size check; hours on"
-	@echo "                   2 cores) and the paper-scale data, then rewrite book/data/beyond/*.nc"
+	@echo "                   2 cores) and the paper-scale data (data/beyond/paper), all at the committed"
+	@echo "                   files' time step (STUDY_DT_FRACTION), then rewrite book/data/beyond/*.nc"
 	@echo "  make bench       run the benchmarks: bench/run_bench.py \$$BENCH_ARGS, then the step profile"
 	@echo "                   bench/profile_step.py (writes bench/results.{md,json}, bench/profile.json)"
 	@echo "  make venv        create or refresh .venv from environment.txt (the others do this too)"
@@ -115,11 +116,14 @@ book-only: $(STAMP)
 # so `make book` does not rerun these campaigns; this target regenerates them.
 # The model-form study (book: model chapter) is three campaigns, one per rolling reading, whose combined
 # files are copied as they are, plus the preparation checks (rate halving, paper-scale walled samples).
-BEYOND_CAMPAIGNS := size_ci robustness csr
+BEYOND_CAMPAIGNS := size_ci robustness csr dt_convergence_ci
 MODEL_FORM := contact_radius overlap length
 # campaigns whose combined file the book reads as it is (rate cap, time step, the calibrated length row);
 # a campaign with failed cases exits 1 but still writes its file, which records them
 COPIED_CAMPAIGNS := cyclic_rate cyclic_rate_default dt_convergence calibrated_length
+# the time-step factor of the committed files (liqdem.presets.STUDY_DT_FRACTION; the campaign specs pin it
+# in their overrides), so that make beyond reproduces them although the default is 0.3 since 2026-12-18
+STUDY_DT_FRACTION := 0.2
 beyond: $(STAMP)
 	for c in $(BEYOND_CAMPAIGNS); do \
 	  $(VENV)/bin/liqdem campaign book/campaigns/$$c.yaml --workers $(WORKERS) $(CAMPAIGN_ARGS); done
@@ -131,8 +135,8 @@ beyond: $(STAMP)
 	  cp data/beyond/$$c/$$c.nc book/data/beyond/$$c.nc; done    # failed cases are part of the result
 	cp data/beyond/dt_convergence/failures.json book/data/beyond/dt_convergence_failures.json
 	$(PY) -m liqdem.preparation_checks --workers $(WORKERS) --rate-seeds 1,2,3 --wall-rate-factors 0.25 --default-seeds 1,2,3 --paper-lever-arms contact_radius,overlap,length --out book/data/beyond/preparation_checks.nc
-	$(MAKE) data SCALE=paper
-	$(PY) -m liqdem.ensemble --campaigns book/campaigns --paper data/paper --out book/data/beyond
+	NUMBA_NUM_THREADS=$(THREADS) $(PY) -m liqdem run all --scale paper --dt-fraction $(STUDY_DT_FRACTION) --out data/beyond/paper
+	$(PY) -m liqdem.ensemble --campaigns book/campaigns --paper data/beyond/paper --out book/data/beyond
 
 # ---- benchmarks ----------------------------------------------------------------
 bench: $(STAMP)

@@ -235,6 +235,33 @@ def test_the_time_step_fraction_can_be_gridded():
         parse_spec({"name": "x", "out": "o", "grid": {"dt_fraction": [1.5]}})
 
 
+def test_the_committed_campaigns_pin_the_time_step_of_their_files():
+    """Every spec of book/campaigns/ grids dt_fraction or pins it to presets.STUDY_DT_FRACTION, the
+    factor the committed files of book/data/beyond/ were made at, so that a rerun reproduces them
+    although the default changed; the Makefile's make beyond uses the same factor."""
+    import re
+    from pathlib import Path
+
+    from liqdem import presets
+    from liqdem.campaign import case_kwargs
+    root = Path(__file__).resolve().parents[1]
+    specs_ = sorted((root / "book" / "campaigns").glob("*.yaml"))
+    assert specs_
+    for f in specs_:
+        spec = load_spec(f)
+        if "dt_fraction" in spec.grid:   # the time-step checks: each case names its step
+            continue
+        assert spec.overrides.get("dt_fraction") == presets.STUDY_DT_FRACTION, f.name
+        for pt in spec.cases()[:2]:
+            assert presets.case(**case_kwargs(pt, spec.overrides)).integration.dt_fraction == presets.STUDY_DT_FRACTION
+    make = re.search(r"^STUDY_DT_FRACTION := (\S+)$", (root / "Makefile").read_text(), re.M)
+    assert make and float(make.group(1)) == presets.STUDY_DT_FRACTION
+    with pytest.raises(ParameterError, match="overrides.dt_fraction"):
+        parse_spec({"name": "x", "out": "o", "grid": {"seed": [1]}, "overrides": {"dt_fraction": 0}})
+    with pytest.raises(ParameterError, match="overrides.dt_fraction"):
+        parse_spec({"name": "x", "out": "o", "grid": {"dt_fraction": [0.2]}, "overrides": {"dt_fraction": 0.3}})
+
+
 def test_done_values_mask_unfinished_cases_and_response_names_read_fill_values():
     import numpy as np
     import xarray as xr

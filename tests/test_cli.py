@@ -15,7 +15,7 @@ def test_help_explains_every_option(capsys):
     out = capsys.readouterr().out
     for opt in ("--scale", "--seed", "--out", "--p0", "--q-amp", "--max-cycles", "--axial-strain-max",
                 "--mu-prep", "--resume", "--quiet", "--lever-arm", "--threads", "--boundary", "--wall-friction",
-                "--mu-prep-source", "--initial-solid-fraction"):
+                "--mu-prep-source", "--initial-solid-fraction", "--dt-fraction"):
         assert opt in out
 
 
@@ -104,4 +104,24 @@ def test_a_study_row_can_be_run_from_the_command_line(capsys, tmp_path):
     assert main(["run", "UC1", "--scale", "ci", "--initial-solid-fraction", "0.9", "--out", str(tmp_path)]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "initial_solid_fraction" in err[0] and "(0.0, 0.62]" in err[0]
+    assert not any(tmp_path.iterdir())
+
+
+def test_the_time_step_factor_reaches_the_case_and_is_refused_outside_its_range(capsys, tmp_path):
+    """--dt-fraction sets Integration.dt_fraction (default: the declared one); a factor outside (0, 1]
+    is refused with one line naming the field and its range, before any work."""
+    import argparse
+
+    from liqdem import cli
+    from liqdem.paramspec import default
+    from liqdem.params import Integration
+    ns = argparse.Namespace(mu_prep=None, p0=None, lever_arm=None, boundary="walls", wall_friction=None,
+                            mu_prep_source="calibrated", initial_solid_fraction=None, scale="ci", seed=1,
+                            dt_fraction=0.2)
+    assert cli._case(ns, "UC3").integration.dt_fraction == 0.2
+    ns.dt_fraction = None
+    assert cli._case(ns, "UC3").integration.dt_fraction == default(Integration, "dt_fraction")
+    assert main(["run", "UC3", "--scale", "ci", "--dt-fraction", "1.5", "--out", str(tmp_path)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "dt_fraction" in err[0] and "(0.0, 1.0]" in err[0]
     assert not any(tmp_path.iterdir())

@@ -188,17 +188,35 @@ def test_the_liquefaction_threshold_is_relative_to_p0():
 
 
 def test_an_amplitude_the_sample_cannot_reach_is_reported_as_such(tmp_path, ci_sample, capsys):
+    """1000 kPa (the largest amplitude allowed): about twice the ci UC1 sample's q at the 10 % axial
+    strain limit in compression (170-540 kPa over seeds 1-5), so the test ends in the first loading.  (At 500 kPa the sample of one
+    draw reaches +q_amp, then liquefies in extension before -q_amp: the r_u rule in cycle 1.)"""
     d = tmp_path / "D"
     ci_sample("UC1-cyclic", d)
-    assert main(["run", "UC1-cyclic", "--scale", "ci", "--out", str(d), "--q-amp", "500", "--quiet"]) == 0
+    assert main(["run", "UC1-cyclic", "--scale", "ci", "--out", str(d), "--q-amp", "1000", "--quiet"]) == 0
     out = capsys.readouterr().out
-    assert "500 kPa was not reached" in out
+    assert "1000 kPa was not reached" in out and "no liquefaction cycle" in out
     ds = xr.load_dataset(d / "UC1-cyclic.nc")
     assert ds.attrs["q_amplitude_reached"] == 0 and ds.attrs["initial_liquefaction_cycle"] == -1
-    assert ds.attrs["end_reason"] == "amplitude_not_reached" and ds["q"].values.max() < 500e3
+    assert ds.attrs["end_reason"] == "amplitude_not_reached" and ds["q"].values.max() < 1000e3
     assert main(["info", str(d / "UC1-cyclic.nc")]) == 0
     info = capsys.readouterr().out
     assert "was not reached" in info and "liquefaction in cycle" not in info
+
+
+def test_the_amplitude_warning_names_a_cycle_1_liquefaction_by_the_pore_pressure_rule():
+    """When p' fell by the r_u rule in the cycle that did not reach the amplitude, the file keeps
+    cycle 1 as the liquefaction cycle (api.amplitude_reached); the warning must say so, not 'no
+    liquefaction cycle'."""
+    from liqdem.info import caveats
+    ds = xr.Dataset({"q": ("record", np.array([0.0, 500e3, -470e3])), "p": ("record", np.array([100e3, 430e3, 160.0])),
+                     "cycle": ("record", np.array([1, 1, 1]))},
+                    attrs={"q_amplitude_reached": 0, "q_amplitude": 500e3, "initial_liquefaction_cycle": 1})
+    (w,) = caveats(ds)
+    assert "500 kPa was not reached" in w and "p' fell to 0.16 kPa" in w and "cycle 1" in w
+    assert "no liquefaction cycle" not in w
+    ds.attrs["initial_liquefaction_cycle"] = -1
+    assert "no liquefaction cycle" in caveats(ds)[0]
 
 
 def test_a_sample_whose_preparation_did_not_converge_is_refused_unless_allowed(tmp_path, ci_sample, capsys):

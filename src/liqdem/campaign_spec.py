@@ -13,7 +13,7 @@ A SPEC file (YAML or TOML) names the grid::
     overrides:                 # optional, fixed for every case:
       axial_strain_max: 0.05   # max_cycles, axial_strain_max, n_particles, p0_kpa, lever_arm, boundary,
                                # mu_prep_source, initial_solid_fraction, wall_friction,
-                               # cyclic_inertial_number (UC1-cyclic only: its cap on I)
+                               # cyclic_inertial_number (UC1-cyclic only: its cap on I), dt_fraction
 
 Unlisted grid names take one value: test UC1, seed 1, scale quick, and the preset's q amplitude
 and mu_prep (those two are then not dimensions).  ``max_cycles`` applies to UC1-cyclic only and
@@ -39,7 +39,8 @@ GRID_NAMES = ("test", "seed", "scale", "q_amp_kpa", "mu_prep", "boundary", "leve
 GRID_DEFAULTS = {"test": "UC1", "seed": 1, "scale": "quick", "q_amp_kpa": None, "mu_prep": None,
                  "boundary": None, "lever_arm": None, "dt_fraction": None}
 OVERRIDES = ("max_cycles", "axial_strain_max", "n_particles", "p0_kpa", "lever_arm", "boundary",
-             "mu_prep_source", "initial_solid_fraction", "wall_friction", "cyclic_inertial_number")
+             "mu_prep_source", "initial_solid_fraction", "wall_friction", "cyclic_inertial_number",
+             "dt_fraction")
 
 
 @dataclass
@@ -153,6 +154,9 @@ def parse_spec(d: dict, base: Path | str = ".") -> Spec:
         elif k == "initial_solid_fraction":
             if isinstance(v, bool) or not isinstance(v, (int, float)) or not 0 < v <= 0.62:
                 _err("overrides.initial_solid_fraction", f"{v!r} must be in (0, 0.62]")
+        elif k == "dt_fraction":
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not 0 < v <= 1:
+                _err("overrides.dt_fraction", f"{v!r} must be in (0, 1]")
         elif k == "cyclic_inertial_number":
             if isinstance(v, bool) or not isinstance(v, (int, float)) or not 0 < v <= 0.1:
                 _err("overrides.cyclic_inertial_number", f"{v!r} must be in (0, 0.1]")

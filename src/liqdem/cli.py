@@ -29,14 +29,15 @@ CAMPAIGN_EPILOG = """example SPEC (campaign.yaml):
   name: uc1_cyclic_csr
   out: runs/uc1_cyclic_csr        # relative to the SPEC file's directory
   samples: runs/samples           # optional: shared sample folder (default OUT/samples)
-  grid:                           # lists for any of: test, seed, scale, q_amp_kpa, mu_prep, boundary, lever_arm
+  grid:                           # lists for any of: test, seed, scale, q_amp_kpa, mu_prep, boundary, lever_arm,
+                                  # dt_fraction
     test: [UC1-cyclic]
     seed: [1, 2, 3]
     scale: [ci]
     q_amp_kpa: [40, 50, 60]       # CSR = q_amp / (2 p0)
   overrides:                      # optional: max_cycles, axial_strain_max, n_particles, p0_kpa, lever_arm,
                                   # boundary, mu_prep_source, initial_solid_fraction, wall_friction,
-                                  # cyclic_inertial_number
+                                  # cyclic_inertial_number, dt_fraction
     max_cycles: 20
 
 the same in TOML (campaign.toml):
@@ -108,6 +109,11 @@ def _common(p):
                    help=f"{_doc(PreparationConfig, 'initial_solid_fraction')} in "
                         f"{_allowed(PreparationConfig, 'initial_solid_fraction')} (default: that of the "
                         "mu_prep source)")
+    from .params import Integration
+    p.add_argument("--dt-fraction", type=float, default=None, metavar="F",
+                   help=f"{_doc(Integration, 'dt_fraction').split(' (')[0]}, in {_allowed(Integration, 'dt_fraction')} "
+                        f"(default: {default(Integration, 'dt_fraction'):g}; the committed campaign files of "
+                        "book/data/beyond were made at 0.2)")
     p.add_argument("--threads", type=int, default=None,
                    help="numba threads (default: NUMBA_NUM_THREADS, but 1 below 3000 particles)")
     p.add_argument("--quiet", action="store_true", help="no progress bars")
@@ -218,6 +224,8 @@ def _case(args, test):
         kw["initial_solid_fraction"] = args.initial_solid_fraction
     if args.wall_friction is not None:
         kw["wall_friction"] = args.wall_friction
+    if getattr(args, "dt_fraction", None) is not None:
+        kw["dt_fraction"] = args.dt_fraction
     if getattr(args, "q_amp", None) is not None:
         kw["q_amp"] = args.q_amp * 1e3
     if getattr(args, "max_cycles", None) is not None:

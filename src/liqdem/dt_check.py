@@ -2,8 +2,8 @@
 
 Input: the combined file of ``book/campaigns/dt_convergence.yaml`` (kind ``campaign``; dimensions
 test × seed × scale × dt_fraction), UC3 and UC1-cyclic at quick scale in the default configuration
-with the automatic step at a fraction f of the stable step of the stiffest mode (today f = 0.2,
-:class:`liqdem.params.Integration`).  The step enters the preparation too, so each f has its own
+with the automatic step at a fraction f of the stable step of the stiffest mode (f = 0.2, the default
+until 2026-12-18, and larger; :class:`liqdem.params.Integration`).  The step enters the preparation too, so each f has its own
 samples: a comparison between factors is one between seed ensembles, not between identical packings.
 
 Observables per factor and seed: the void ratio of the UC3 sample and of the UC1 sample (the cyclic
@@ -22,9 +22,11 @@ from __future__ import annotations
 import numpy as np
 
 from .campaign import RESPONSES, done_values, liquefied_n_l, response_names
+from .presets import STUDY_DT_FRACTION
 
-REFERENCE = 0.2
-"""The factor of today's default (:class:`liqdem.params.Integration` ``dt_fraction``)."""
+REFERENCE = STUDY_DT_FRACTION
+"""The reference factor: the default before 2026-12-18 (0.2), at which the committed campaign files were
+made; the default is 0.3 since this check found it the same within the seed scatter."""
 OBSERVABLES = ("e_UC3", "e_UC1", "n_l")
 
 

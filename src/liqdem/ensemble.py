@@ -188,14 +188,14 @@ def csr_curve(csr_spec, robustness_spec) -> xr.Dataset:
 
 def size_check(size_ci_spec, robustness_spec, paper_dir) -> xr.Dataset:
     """UC1, UC2 and UC3 at ci, quick and paper scale: curves, void ratios (global and, with walls,
-    interior), response types and the claims about each test."""
+    interior), response types and the claims about each test (``paper_dir`` None: no paper scale)."""
     from .campaign import response_attrs, response_code
     files = {}
     for spec in (size_ci_spec, robustness_spec):
         for (t, s, sc, _), f in case_files(spec).items():
             if t in SIZE_TESTS:
                 files[(t, s, sc)] = f
-    for t in SIZE_TESTS:
+    for t in SIZE_TESTS if paper_dir is not None else ():
         f = Path(paper_dir) / f"{t}.nc"
         if f.is_file():
             with xr.open_dataset(f) as h:
@@ -254,8 +254,8 @@ def _size_cyclic(robustness_spec, paper_dir, scales, seeds) -> tuple[dict, dict]
     """UC1-cyclic beside the size check: ({(seed, scale): file}, data variables on (scale, seed)) from
     the robustness campaign (quick) and ``paper_dir``, for the scales and seeds of the monotonic runs."""
     files = {(s, sc): f for (t, s, sc, _), f in case_files(robustness_spec).items() if t == "UC1-cyclic"}
-    f = Path(paper_dir) / "UC1-cyclic.nc"
-    if f.is_file():
+    f = None if paper_dir is None else Path(paper_dir) / "UC1-cyclic.nc"
+    if f is not None and f.is_file():
         with xr.open_dataset(f) as h:
             files[(int(h.attrs["seed"]), "paper")] = f
     files = {k: f for k, f in files.items() if k[1] in scales and k[0] in seeds}
@@ -280,15 +280,16 @@ def _seed_coord(seeds) -> tuple:
     return ("seed", np.asarray(seeds), {"units": "1", "long_name": "seed of the random cloud"})
 
 
-CONFIG_ATTRS = ("boundary", "lever_arm", "initial_solid_fraction")
-"""The preparation settings a compact file records (``config_<name>`` attributes, JSON lists of the
-values its runs used, and ``config_mu_prep`` per sample), so the book can tell a file made with
-another configuration than today's default."""
+CONFIG_ATTRS = ("boundary", "lever_arm", "initial_solid_fraction", "dt_fraction")
+"""The settings a compact file records (``config_<name>`` attributes, JSON lists of the values its runs
+used, and ``config_mu_prep`` per sample), so the book can tell a file made with another configuration
+than today's default (the time-step factor: files built before 2026-12-18 do not record it; they were
+made at 0.2)."""
 
 
 def _provenance(files: dict) -> dict:
     """Which runs a compact file was made from: code versions, compute time, and the configuration
-    (boundary, lever arm, μ_prep per sample, cloud) the runs used."""
+    (boundary, lever arm, μ_prep per sample, cloud, time-step factor) the runs used."""
     commits, walls, used = set(), 0.0, {k: set() for k in CONFIG_ATTRS}
     mu = {}
     for f in files.values():
@@ -300,6 +301,7 @@ def _provenance(files: dict) -> dict:
             used["boundary"].add(prep.get("boundary", "periodic"))
             used["lever_arm"].add(cfg["material"]["rolling"]["lever_arm"])
             used["initial_solid_fraction"].add(prep["initial_solid_fraction"])
+            used["dt_fraction"].add(cfg["integration"]["dt_fraction"])
             sample = "UC1" if cfg["test_id"] == "UC1-cyclic" else cfg["test_id"]
             mu.setdefault(sample, set()).add(prep["mu_prep"])
     conf = {f"config_{k}": json.dumps(sorted(v)) for k, v in used.items()}
@@ -327,7 +329,10 @@ def default_mismatch(ds: xr.Dataset) -> str | None:
     return "; ".join(why) or None
 
 
-ENSEMBLE_FILES = ("robustness", "csr", "size")
+ENSEMBLE_FILES = ("robustness", "csr", "size", "dt_convergence_ci")
+DT_CI_VARS = ("void_ratio_before_shear", "response", "claim_outcome", "n_particles")
+"""What dt_convergence_ci.nc keeps of the size check's variables: the ci-scale monotonic tests at the
+default time step, whose counterpart at the committed files' step is size.nc's ci row."""
 
 
 def check_only(only) -> None:
@@ -338,15 +343,17 @@ def check_only(only) -> None:
 
 
 def build(campaigns_dir, paper_dir, out_dir, only=ENSEMBLE_FILES) -> dict[str, Path]:
-    """Write robustness.nc, csr.nc and size.nc (those named in ``only``) into ``out_dir`` from the
-    campaign outputs."""
+    """Write robustness.nc, csr.nc, size.nc and dt_convergence_ci.nc (those named in ``only``) into
+    ``out_dir`` from the campaign outputs."""
     c = Path(campaigns_dir)
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     check_only(only)
     makers = {"robustness": lambda: robustness(c / "robustness.yaml"),
               "csr": lambda: csr_curve(c / "csr.yaml", c / "robustness.yaml"),
-              "size": lambda: size_check(c / "size_ci.yaml", c / "robustness.yaml", paper_dir)}
+              "size": lambda: size_check(c / "size_ci.yaml", c / "robustness.yaml", paper_dir),
+              "dt_convergence_ci": lambda: size_check(c / "dt_convergence_ci.yaml", c / "dt_convergence_ci.yaml",
+                                                      None)[list(DT_CI_VARS)]}
     made = {name: makers[name]() for name in ENSEMBLE_FILES if name in only}
     paths = {}
     for name, ds in made.items():

@@ -74,11 +74,11 @@ def case_of(job: Job):
     from . import presets
     if job.group == "paper_default":
         c = presets.case(job.sample, job.scale, job.seed, mu_prep_source="calibrated",
-                         boundary=job.boundary, lever_arm=job.lever_arm)
+                         boundary=job.boundary, lever_arm=job.lever_arm, dt_fraction=presets.STUDY_DT_FRACTION)
     else:
         c = presets.case(job.sample, job.scale, job.seed, mu_prep_source="paper",
                          initial_solid_fraction=presets.STUDY_CLOUD, boundary=job.boundary,
-                         lever_arm=job.lever_arm)
+                         lever_arm=job.lever_arm, dt_fraction=presets.STUDY_DT_FRACTION)
     prep = c.preparation.replace(inertial_number=c.preparation.inertial_number * job.rate_factor)
     if job.rate_factor < 0.5:  # slower still: the stage limit grows with 1/rate (400 000 steps were too few
         # for a walled quick sample at I/4; at I/2 it used 246 000)
