@@ -5,7 +5,8 @@ usage: time_to_solution.py DATA_DIR [--output bench/time_to_solution.json] [--ma
 
 Reads the sample files (<sample>.sample.nc: the preparation stages with steps and wall time,
 and the phase split) and the test histories (<test>.nc: wall time, steps, phase split, the
-time step, the inertial number of the shear, threads) that `liqdem run all` wrote, and
+time step and its factor, the inertial number of the shear, threads, and what the test gave: the
+void ratio before shear, the largest q, the cycle of initial liquefaction) that `liqdem run all` wrote, and
 prints a table; --output writes the same as JSON (atomically).  --make-wall adds the wall
 time of the whole `make data` as measured outside (interpreter start-up and file checks
 included); --note records how the runs were made (e.g. that they shared the machine).
@@ -44,7 +45,13 @@ def stages(d):
                          "phases": json.loads(ds.attrs.get("phase_wall_s", "{}")), "threads": int(ds.attrs["threads"]),
                          "dt_median_s": float(ds["dt"].median()), "inertial_number_median": float(xr.DataArray(inum).median()),
                          "density_scale": json.loads(ds.attrs["config"])["integration"]["density_scale"],
-                         "end_reason": ds.attrs.get("end_reason", "")})
+                         "dt_fraction": json.loads(ds.attrs["config"])["integration"]["dt_fraction"],
+                         "end_reason": ds.attrs.get("end_reason", ""),
+                         # what the run produced, to set beside another run of the same data set
+                         "void_ratio_before_shear": float(ds.attrs["void_ratio_before_shear"]),
+                         "q_max_Pa": float(ds["q"].max()),
+                         **({"initial_liquefaction_cycle": int(ds.attrs["initial_liquefaction_cycle"])}
+                            if t == "UC1-cyclic" else {})})
     for r in rows:
         r["particle_steps_per_s"] = r["n_particles"] * r["steps"] / r["wall_s"] if r["wall_s"] > 0 else None
     return rows

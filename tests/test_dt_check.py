@@ -66,3 +66,49 @@ def test_an_unfinished_factor_has_no_verdict_and_a_missing_reference_is_refused(
     c = dt_check.compare(dt_check.rows(ds))
     assert c[1]["failed"] == 1 and c[1]["safe"] is False
     assert dt_check.table(dt_check.rows(ds))[0][1][-1] == "1 case failed"
+
+
+def test_the_size_claim_table_counts_each_file_per_seed():
+    def size_like(outcomes, e, resp, f=None):
+        ds = xr.Dataset({"claim_outcome": (("scale", "seed", "claim"), np.array([outcomes], np.int8)),
+                         "void_ratio_before_shear": (("size_test", "scale", "seed"), np.array([[e]])),
+                         "response": (("size_test", "scale", "seed"), np.array([[resp]], np.int8)),
+                         "n_particles": (("scale",), np.array([1000.0]))},
+                        coords={"scale": ["ci"], "seed": [1, 2, 3], "claim": ["A", "B"], "size_test": ["UC1"]})
+        if f is not None:
+            ds.attrs["config_dt_fraction"] = f"[{f}]"
+        return ds
+    old = size_like([[2, 1], [2, 2], [0, -1]], [0.84, 0.85, 0.86], [0, 1, 3])
+    new = size_like([[2, 2], [1, 2], [2, 2]], [0.85, 0.86, np.nan], [0, 0, -1], 0.3)
+    rows, header = dt_check.size_claims(old, new, "ci")
+    assert header == ["ci scale, N = 1000", "per seed, f = 0.2", "reproduced, f = 0.2", "per seed, f = 0.3",
+                      "reproduced, f = 0.3"]                                    # 0.2: no attribute
+    assert rows[0] == ["A", "✔ ✔ ✘", "2 of 3", "✔ ≈ ✔", "2 of 3"]
+    assert rows[1] == ["B", "≈ ✔ –", "1 of 2", "✔ ✔ ✔", "3 of 3"]
+    assert rows[2] == ["response, UC1", "DQF", "", "DD–", ""]
+    assert rows[3] == ["void ratio before shear, UC1", "0.840 0.850 0.860", "0.850 ± 0.010", "0.850 0.860", "0.855 ± 0.007"]
+
+
+def test_pooled_responses_join_files_and_the_count_shift_scales_with_the_seeds():
+    size = xr.Dataset({"response": (("size_test", "scale", "seed"), np.array([[[3, 3, 1]]], np.int8))},
+                      coords={"size_test": ["UC3"], "scale": ["quick"], "seed": [1, 2, 3]})
+    camp = _campaign([[0.8] * 3] * 2, [[0.8] * 3] * 2, [[10] * 3] * 2, [FLOWS, ["flows", "dilates", "dilates"]])
+    camp = camp.assign_coords(seed=[4, 5, 6])
+    pooled = dt_check.pooled_responses("UC3", [(size, None), (camp, None)])
+    assert sorted(pooled) == [0.2, 0.4] and sorted(pooled[0.2]) == [1, 2, 3, 4, 5, 6]
+    assert [pooled[0.2][s] for s in (1, 2, 3, 4, 6)] == ["flows", "flows", "qss_then_dilation", "flows",
+                                                          "qss_then_dilation"]
+    c = {r["dt_fraction"]: r for r in dt_check.count_shift(pooled, "flows")}
+    assert (c[0.2]["count"], c[0.2]["n"], c[0.4]["count"], c[0.4]["n"]) == (4, 6, 1, 3)
+    p = 5 / 9
+    assert np.isclose(c[0.4]["tolerance"], np.sqrt(p * (1 - p) * (1 / 6 + 1 / 3)))
+    assert np.isclose(c[0.4]["shift"], 1 / 3 - 4 / 6) and c[0.4]["within"] is True and c[0.2]["within"] is True
+    # three seeds a side at an even split: the tolerance is 1.2 seeds, so one seed more is within, two are not
+    even = {0.2: {1: "flows", 2: "dilates", 3: "dilates"}, 0.3: {1: "flows", 2: "flows", 3: "dilates"}}
+    assert dt_check.count_shift(even, "flows")[1]["within"] is True
+    assert np.isclose(3 * dt_check.count_shift(even, "flows")[1]["tolerance"], 1.2247, atol=1e-4)
+    two = {0.2: {1: "dilates", 2: "dilates", 3: "dilates"}, 0.3: {1: "flows", 2: "flows", 3: "dilates"}}
+    assert dt_check.count_shift(two, "flows")[1]["within"] is False
+    with pytest.raises(ValueError, match="seed 4"):
+        other = size.assign_coords(seed=[4, 5, 6])                    # seed 4: dilates here, flows in camp
+        dt_check.pooled_responses("UC3", [(other.assign(response=other["response"] * 0), None), (camp, None)])

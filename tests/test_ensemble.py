@@ -23,9 +23,9 @@ def campaigns(tmp_path_factory):
                                 "  q_amp_kpa: [40]\n" + COMMON)
     (d / "size_ci.yaml").write_text("name: size_ci\nout: size\ngrid:\n  test: [UC1, UC3]\n  seed: [1]\n  scale: [ci]\n"
                                     "  mu_prep: [0.15]\n" + COMMON)
-    (d / "dt_convergence_ci.yaml").write_text("name: dt_convergence_ci\nout: dtci\ngrid:\n  test: [UC1]\n  seed: [1]\n"
-                                              "  scale: [ci]\n  dt_fraction: [0.25]\n" + COMMON)
-    for name in ("robustness", "csr", "size_ci", "dt_convergence_ci"):
+    (d / "dt_convergence_size.yaml").write_text("name: dt_convergence_size\nout: dts\ngrid:\n  test: [UC1]\n"
+                                                "  seed: [1]\n  scale: [ci]\n  dt_fraction: [0.25]\n" + COMMON)
+    for name in ("robustness", "csr", "size_ci", "dt_convergence_size"):
         r = run_campaign(d / f"{name}.yaml", workers=2, quiet=True)
         assert r["failed"] == 0, r["failures"]
     return d
@@ -93,8 +93,8 @@ def test_csr_and_size_files(campaigns, tmp_path):
     assert ensemble.default_mismatch(other).startswith("μ_prep of UC1 [0.15] (default ")
     other.attrs["config_boundary"] = json.dumps(["periodic"])
     assert "boundary ['periodic'] (default ['walls'])" in ensemble.default_mismatch(other)
-    dt_ci = xr.load_dataset(paths["dt_convergence_ci"])      # the size check's summary at another step
-    assert set(dt_ci.data_vars) == set(ensemble.DT_CI_VARS) and dt_ci["claim_outcome"].dims == ("scale", "seed", "claim")
+    dt_ci = xr.load_dataset(paths["dt_convergence_size"])    # the size check's summary at another step
+    assert set(dt_ci.data_vars) == set(ensemble.DT_SIZE_VARS) and dt_ci["claim_outcome"].dims == ("scale", "seed", "claim")
     assert np.isfinite(dt_ci["void_ratio_before_shear"].sel(size_test="UC1")).all()   # the one test it ran
     assert (dt_ci["claim_outcome"].sel(claim="UC1-no-liquefaction").values >= 0).all()
     from liqdem.params import Integration

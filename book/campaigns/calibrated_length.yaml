@@ -14,4 +14,4 @@ grid:
   scale: [quick]
   lever_arm: [length]
 overrides:
-  dt_fraction: 0.2          # the step of the committed files (liqdem.presets.STUDY_DT_FRACTION; the default is 0.3 since 2026-12-18)
+  dt_fraction: 0.2          # the step of the committed files (liqdem.presets.STUDY_DT_FRACTION), whatever the default

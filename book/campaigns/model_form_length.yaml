@@ -15,4 +15,4 @@ grid:
 overrides:
   mu_prep_source: paper
   initial_solid_fraction: 0.45
-  dt_fraction: 0.2          # the step of the committed files (liqdem.presets.STUDY_DT_FRACTION; the default is 0.3 since 2026-12-18)
+  dt_fraction: 0.2          # the step of the committed files (liqdem.presets.STUDY_DT_FRACTION), whatever the default

@@ -8,4 +8,4 @@ grid:
   seed: [1, 2, 3, 4, 5]
   scale: [quick]
 overrides:
-  dt_fraction: 0.2          # the step of the committed files (liqdem.presets.STUDY_DT_FRACTION; the default is 0.3 since 2026-12-18)
+  dt_fraction: 0.2          # the step of the committed files (liqdem.presets.STUDY_DT_FRACTION), whatever the default

@@ -111,9 +111,10 @@ def _common(p):
                         "mu_prep source)")
     from .params import Integration
     p.add_argument("--dt-fraction", type=float, default=None, metavar="F",
-                   help=f"{_doc(Integration, 'dt_fraction').split(' (')[0]}, in {_allowed(Integration, 'dt_fraction')} "
-                        f"(default: {default(Integration, 'dt_fraction'):g}; the committed campaign files of "
-                        "book/data/beyond were made at 0.2)")
+                   help="time step Δt as a fraction of the critical step 2/ω_max of the stiffest contact mode, in "
+                        f"{_allowed(Integration, 'dt_fraction')} "
+                        f"(default: {default(Integration, 'dt_fraction'):g}, the step of the committed campaign "
+                        "files of book/data/beyond)")
     p.add_argument("--threads", type=int, default=None,
                    help="numba threads (default: NUMBA_NUM_THREADS, but 1 below 3000 particles)")
     p.add_argument("--quiet", action="store_true", help="no progress bars")

@@ -2,8 +2,8 @@
 
 Input: the combined file of ``book/campaigns/dt_convergence.yaml`` (kind ``campaign``; dimensions
 test × seed × scale × dt_fraction), UC3 and UC1-cyclic at quick scale in the default configuration
-with the automatic step at a fraction f of the stable step of the stiffest mode (f = 0.2, the default
-until 2026-12-18, and larger; :class:`liqdem.params.Integration`).  The step enters the preparation too, so each f has its own
+with the automatic step at a fraction f of the stable step of the stiffest mode (f = 0.2, the default,
+and larger; :class:`liqdem.params.Integration`).  The step enters the preparation too, so each f has its own
 samples: a comparison between factors is one between seed ensembles, not between identical packings.
 
 Observables per factor and seed: the void ratio of the UC3 sample and of the UC1 sample (the cyclic
@@ -25,8 +25,7 @@ from .campaign import RESPONSES, done_values, liquefied_n_l, response_names
 from .presets import STUDY_DT_FRACTION
 
 REFERENCE = STUDY_DT_FRACTION
-"""The reference factor: the default before 2026-12-18 (0.2), at which the committed campaign files were
-made; the default is 0.3 since this check found it the same within the seed scatter."""
+"""The reference factor: the default (0.2), at which the committed campaign files were made."""
 OBSERVABLES = ("e_UC3", "e_UC1", "n_l")
 
 
@@ -121,3 +120,99 @@ def table(dt_rows: list[dict], reference: float = REFERENCE) -> tuple[list[list[
               "e UC1 per seed", "shift of the mean", "N_L per seed", "shift of the mean",
               "steps relative to the reference", "verdict"]
     return out, header
+
+
+def size_claims(reference_ds, other_ds, scale: str = "ci") -> tuple[list[list[str]], list[str]]:
+    """(rows, header) of the comparison at one ``scale``: per monotonic claim of the size check, the
+    outcome per seed (✔ reproduced, ≈ partly, ✘ not, – not run) and the number of seeds that reproduce
+    it, in ``reference_ds`` (``size.nc``: the committed files' step) and in ``other_ds``
+    (``dt_convergence_size.nc``: the default step); then per test the response per seed (letters of
+    :data:`liqdem.study.LETTER`) and the void ratio's seed mean ± sd.  The factor of each file is its
+    ``config_dt_fraction`` attribute (:data:`REFERENCE` where a file predates it)."""
+    import json
+
+    from .study import LETTER
+    sym = {2: "✔", 1: "≈", 0: "✘", -1: "–"}
+
+    def step(ds):
+        return json.loads(ds.attrs["config_dt_fraction"])[0] if "config_dt_fraction" in ds.attrs else REFERENCE
+
+    a, b = reference_ds.sel(scale=scale), other_ds.sel(scale=scale)
+    rows = []
+    for cid in a["claim"].values:
+        cells = [str(cid)]
+        for d in (a, b):
+            o = d["claim_outcome"].sel(claim=cid).values
+            cells += [" ".join(sym[int(x)] for x in o), f"{int((o == 2).sum())} of {int((o >= 0).sum())}"]
+        rows.append(cells)
+    for t in a["size_test"].values:
+        cells = [f"response, {t}"]
+        for d in (a, b):
+            r = d["response"].sel(size_test=t).values
+            names = response_names(r)
+            cells += ["".join(LETTER.get(x, "·") if x else "–" for x in names), ""]
+        rows.append(cells)
+    for t in a["size_test"].values:
+        cells = [f"void ratio before shear, {t}"]
+        for d in (a, b):
+            e = d["void_ratio_before_shear"].sel(size_test=t).values
+            e = e[np.isfinite(e)]
+            cells += [" ".join(f"{x:.3f}" for x in e), f"{e.mean():.3f} ± {e.std(ddof=1):.3f}" if e.size > 1 else "–"]
+        rows.append(cells)
+    fa, fb = step(reference_ds), step(other_ds)
+    n = int(a["n_particles"].values) if "n_particles" in a else None
+    header = [f"{scale} scale" + (f", N = {n}" if n else ""), f"per seed, f = {fa:g}", f"reproduced, f = {fa:g}",
+              f"per seed, f = {fb:g}", f"reproduced, f = {fb:g}"]
+    return rows, header
+
+
+def pooled_responses(test: str, parts: list) -> dict:
+    """Per factor, the responses of ``test`` over every seed of several files: ``parts`` is a list of
+    (Dataset, factor or None) — a size-check file (dimensions size_test × scale × seed, its quick row;
+    factor None: its ``config_dt_fraction``, :data:`REFERENCE` where it predates it) or a campaign file
+    with a ``dt_fraction`` dimension (every factor in it).  Returns {factor: {seed: response name}};
+    a seed given twice for one factor must give the same response (ValueError otherwise)."""
+    import json
+    out: dict = {}
+
+    def add(f, seed, name):
+        got = out.setdefault(float(f), {})
+        if name is None:
+            return
+        if got.get(seed, name) != name:
+            raise ValueError(f"{test} seed {seed} at f = {f}: {got[seed]} in one file, {name} in another")
+        got[seed] = name
+
+    for ds, factor in parts:
+        if "size_test" in ds.dims:
+            f = factor if factor is not None else (json.loads(ds.attrs["config_dt_fraction"])[0]
+                                                   if "config_dt_fraction" in ds.attrs else REFERENCE)
+            r = ds["response"].sel(size_test=test, scale="quick")
+            for s, name in zip(r["seed"].values, response_names(r.values)):
+                add(f, int(s), name)
+        else:
+            d = ds.sel(test=test, scale="quick")
+            for f in d["dt_fraction"].values:
+                r = d.sel(dt_fraction=f)
+                for s, name in zip(r["seed"].values, response_names(r["response"].values)):
+                    add(f, int(s), name)
+    return out
+
+
+def count_shift(responses: dict, response: str, reference: float = REFERENCE) -> list[dict]:
+    """For each factor of :func:`pooled_responses`' result against ``reference``: seeds, the number and
+    fraction of seeds with ``response``, the fraction's shift, and its tolerance — one standard error of
+    a difference of two fractions under no effect, √(p̄(1 − p̄)(1/n₁ + 1/n₂)) with p̄ the pooled fraction.
+    For three seeds a side and p̄ = ½ that is 1.2 seeds, the 'at most one' of :func:`compare`; with
+    more seeds it grows as a count and shrinks as a fraction.  ``within``: |shift| ≤ tolerance."""
+    ref = responses[float(reference)]
+    out = []
+    for f, got in sorted(responses.items()):
+        n1, n2 = len(ref), len(got)
+        k1, k2 = sum(v == response for v in ref.values()), sum(v == response for v in got.values())
+        p = (k1 + k2) / (n1 + n2) if n1 + n2 else np.nan
+        tol = float(np.sqrt(p * (1 - p) * (1 / n1 + 1 / n2))) if n1 and n2 else np.nan
+        shift = k2 / n2 - k1 / n1 if n1 and n2 else np.nan
+        out.append({"dt_fraction": f, "seeds": sorted(got), "count": k2, "n": n2, "fraction": k2 / n2 if n2 else np.nan,
+                    "shift": shift, "tolerance": tol, "within": bool(abs(shift) <= tol) if np.isfinite(tol) else None})
+    return out

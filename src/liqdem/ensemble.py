@@ -313,7 +313,8 @@ def _provenance(files: dict) -> dict:
 
 def default_mismatch(ds: xr.Dataset) -> str | None:
     """Why the runs of a compact file are not today's default configuration (boundary, lever arm,
-    calibrated μ_prep and cloud of :mod:`liqdem.presets`), or None if they are."""
+    calibrated μ_prep and cloud of :mod:`liqdem.presets`), or None if they are.  The time step is not
+    compared: the committed files keep theirs on purpose (:data:`liqdem.presets.STUDY_DT_FRACTION`)."""
     from . import presets
     if "config_boundary" not in ds.attrs:
         return "it was made before the files recorded their configuration (an earlier default)"
@@ -329,10 +330,11 @@ def default_mismatch(ds: xr.Dataset) -> str | None:
     return "; ".join(why) or None
 
 
-ENSEMBLE_FILES = ("robustness", "csr", "size", "dt_convergence_ci")
-DT_CI_VARS = ("void_ratio_before_shear", "response", "claim_outcome", "n_particles")
-"""What dt_convergence_ci.nc keeps of the size check's variables: the ci-scale monotonic tests at the
-default time step, whose counterpart at the committed files' step is size.nc's ci row."""
+ENSEMBLE_FILES = ("robustness", "csr", "size", "dt_convergence_size")
+DT_SIZE_VARS = ("void_ratio_before_shear", "void_ratio_interior_before_shear", "response", "claim_outcome",
+                "n_particles")
+"""What dt_convergence_size.nc keeps of the size check's variables: the monotonic tests at ci and quick
+scale at the default time step, whose counterpart at the committed files' step is size.nc."""
 
 
 def check_only(only) -> None:
@@ -343,7 +345,7 @@ def check_only(only) -> None:
 
 
 def build(campaigns_dir, paper_dir, out_dir, only=ENSEMBLE_FILES) -> dict[str, Path]:
-    """Write robustness.nc, csr.nc, size.nc and dt_convergence_ci.nc (those named in ``only``) into
+    """Write robustness.nc, csr.nc, size.nc and dt_convergence_size.nc (those named in ``only``) into
     ``out_dir`` from the campaign outputs."""
     c = Path(campaigns_dir)
     out_dir = Path(out_dir)
@@ -352,8 +354,8 @@ def build(campaigns_dir, paper_dir, out_dir, only=ENSEMBLE_FILES) -> dict[str, P
     makers = {"robustness": lambda: robustness(c / "robustness.yaml"),
               "csr": lambda: csr_curve(c / "csr.yaml", c / "robustness.yaml"),
               "size": lambda: size_check(c / "size_ci.yaml", c / "robustness.yaml", paper_dir),
-              "dt_convergence_ci": lambda: size_check(c / "dt_convergence_ci.yaml", c / "dt_convergence_ci.yaml",
-                                                      None)[list(DT_CI_VARS)]}
+              "dt_convergence_size": lambda: size_check(c / "dt_convergence_size.yaml", c / "dt_convergence_size.yaml",
+                                                        None)[list(DT_SIZE_VARS)]}
     made = {name: makers[name]() for name in ENSEMBLE_FILES if name in only}
     paths = {}
     for name, ds in made.items():

@@ -34,10 +34,10 @@ MU_PREP = {"UC1": TABLE1.mu_prep_uc1, "UC2": TABLE1.mu_prep_uc2, "UC3": TABLE1.m
 MU_PREP_SOURCES = ("calibrated", "paper")
 STUDY_DT_FRACTION = 0.2
 """Time-step factor (``Integration.dt_fraction``) of the committed campaign files in
-``book/data/beyond/`` and of their calibration records: the default before 2026-12-18.  The default is
-0.3 since then (the time-step convergence check, ``book/performance.md``); every campaign spec of
-``book/campaigns/`` pins this factor in its overrides, :mod:`liqdem.preparation_checks` passes it, and
-``make beyond`` runs its paper-scale data with it, so that the committed files stay reproducible."""
+``book/data/beyond/`` and of their calibration records; today it equals the default.  Every campaign
+spec of ``book/campaigns/`` pins it in its overrides (the time-step checks grid it instead),
+:mod:`liqdem.preparation_checks` passes it, and ``make beyond`` runs its paper-scale data with it, so
+that a change of the default cannot silently change what the committed files reproduce."""
 
 DEFAULT_MU_PREP_SOURCE = "calibrated"
 """The μ_prep source of :func:`case` (and of the CLI) when none is given."""
