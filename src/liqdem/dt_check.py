@@ -126,7 +126,7 @@ def size_claims(reference_ds, other_ds, scale: str = "ci") -> tuple[list[list[st
     """(rows, header) of the comparison at one ``scale``: per monotonic claim of the size check, the
     outcome per seed (✔ reproduced, ≈ partly, ✘ not, – not run) and the number of seeds that reproduce
     it, in ``reference_ds`` (``size.nc``: the committed files' step) and in ``other_ds``
-    (``dt_convergence_size.nc``: the default step); then per test the response per seed (letters of
+    (``dt_convergence_size.nc``: a larger step); then per test the response per seed (letters of
     :data:`liqdem.study.LETTER`) and the void ratio's seed mean ± sd.  The factor of each file is its
     ``config_dt_fraction`` attribute (:data:`REFERENCE` where a file predates it)."""
     import json

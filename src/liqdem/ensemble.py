@@ -334,7 +334,7 @@ ENSEMBLE_FILES = ("robustness", "csr", "size", "dt_convergence_size")
 DT_SIZE_VARS = ("void_ratio_before_shear", "void_ratio_interior_before_shear", "response", "claim_outcome",
                 "n_particles")
 """What dt_convergence_size.nc keeps of the size check's variables: the monotonic tests at ci and quick
-scale at the default time step, whose counterpart at the committed files' step is size.nc."""
+scale at the larger time step its spec grids (0.3), whose counterpart at the default step is size.nc."""
 
 
 def check_only(only) -> None:
