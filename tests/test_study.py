@@ -204,3 +204,9 @@ def test_walls_size_order_compares_the_ranked_walled_rows_at_both_sizes(tmp_path
     swapped = both([0.76, 0.80, 0.81])
     assert not study.walls_size_order(swapped)["same"]
     assert study.walls_size_order_note(swapped).startswith("the walled rows do not keep")
+
+
+def test_seed_span_writes_a_run_of_seeds_as_a_range_and_others_as_a_list():
+    from liqdem.figures import seed_span
+    assert seed_span([3, 1, 2, 2]) == "1–3" and seed_span([1, 3, 7]) == "1 / 3 / 7"
+    assert seed_span([4]) == "4" and seed_span([]) == "–"

@@ -87,6 +87,15 @@ class Plain:
         return self.text
 
 
+def seed_span(seeds) -> str:
+    """Seeds as the book writes them: "1–5" for a run of consecutive seeds, "1 / 3 / 7" otherwise,
+    "–" for none (sorted, each once)."""
+    s = sorted({int(x) for x in seeds})
+    if not s:
+        return "–"
+    return f"{s[0]}–{s[-1]}" if len(s) > 1 and s == list(range(s[0], s[-1] + 1)) else " / ".join(map(str, s))
+
+
 def table1_rows():
     """(field, value, unit, meaning) for every field of :class:`liqdem.presets.Table1`, from its declarations."""
     from .paramspec import rows
