@@ -39,13 +39,13 @@ def stages(d):
             continue
         with xr.open_dataset(f) as ds:
             n = int(ds.attrs["n_particles"])
+            integration = json.loads(ds.attrs["config"])["integration"]
             steps = int(ds["step"].values[-1] - ds["step"].values[0])
             inum = ds["inertial_number"].values
             rows.append({"stage": f"test {t}", "n_particles": n, "steps": steps, "wall_s": float(ds.attrs["test_wall_s"]),
                          "phases": json.loads(ds.attrs.get("phase_wall_s", "{}")), "threads": int(ds.attrs["threads"]),
                          "dt_median_s": float(ds["dt"].median()), "inertial_number_median": float(xr.DataArray(inum).median()),
-                         "density_scale": json.loads(ds.attrs["config"])["integration"]["density_scale"],
-                         "dt_fraction": json.loads(ds.attrs["config"])["integration"]["dt_fraction"],
+                         "density_scale": integration["density_scale"], "dt_fraction": integration["dt_fraction"],
                          "end_reason": ds.attrs.get("end_reason", ""),
                          # what the run produced, to set beside another run of the same data set
                          "void_ratio_before_shear": float(ds.attrs["void_ratio_before_shear"]),

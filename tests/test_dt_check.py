@@ -94,7 +94,7 @@ def test_pooled_responses_join_files_and_the_count_shift_scales_with_the_seeds()
                       coords={"size_test": ["UC3"], "scale": ["quick"], "seed": [1, 2, 3]})
     camp = _campaign([[0.8] * 3] * 2, [[0.8] * 3] * 2, [[10] * 3] * 2, [FLOWS, ["flows", "dilates", "dilates"]])
     camp = camp.assign_coords(seed=[4, 5, 6])
-    pooled = dt_check.pooled_responses("UC3", [(size, None), (camp, None)])
+    pooled = dt_check.pooled_responses("UC3", [size, camp])
     assert sorted(pooled) == [0.2, 0.4] and sorted(pooled[0.2]) == [1, 2, 3, 4, 5, 6]
     assert [pooled[0.2][s] for s in (1, 2, 3, 4, 6)] == ["flows", "flows", "qss_then_dilation", "flows",
                                                           "qss_then_dilation"]
@@ -111,4 +111,4 @@ def test_pooled_responses_join_files_and_the_count_shift_scales_with_the_seeds()
     assert dt_check.count_shift(two, "flows")[1]["within"] is False
     with pytest.raises(ValueError, match="seed 4"):
         other = size.assign_coords(seed=[4, 5, 6])                    # seed 4: dilates here, flows in camp
-        dt_check.pooled_responses("UC3", [(other.assign(response=other["response"] * 0), None), (camp, None)])
+        dt_check.pooled_responses("UC3", [other.assign(response=other["response"] * 0), camp])

@@ -29,6 +29,19 @@ REFERENCE = STUDY_DT_FRACTION
 OBSERVABLES = ("e_UC3", "e_UC1", "n_l")
 
 
+def _letters(names) -> str:
+    """Response names as the book's letters (:data:`liqdem.study.LETTER`), "–" for a case not done."""
+    from .study import LETTER
+    return "".join(LETTER.get(x, "·") if x else "–" for x in names)
+
+
+def _file_step(ds) -> float:
+    """The time-step factor a compact file's runs used (its ``config_dt_fraction``; files built before
+    it was recorded were made at :data:`REFERENCE`)."""
+    import json
+    return json.loads(ds.attrs["config_dt_fraction"])[0] if "config_dt_fraction" in ds.attrs else REFERENCE
+
+
 def rows(ds) -> list[dict]:
     """One dict per ``dt_fraction`` of the campaign Dataset ``ds``: ``dt_fraction``, ``seeds``, and per
     seed (arrays of shape (n_seeds,), NaN / None where a case is not done) ``e_UC3``, ``e_UC1``, ``n_l``
@@ -93,7 +106,6 @@ def compare(dt_rows: list[dict], reference: float = REFERENCE) -> list[dict]:
 
 def table(dt_rows: list[dict], reference: float = REFERENCE) -> tuple[list[list[str]], list[str]]:
     """(rows, header) of the book's table: per factor the per-seed values and the verdict."""
-    from .study import LETTER
     comp = {c["dt_fraction"]: c for c in compare(dt_rows, reference)}
 
     def seeds(v, fmt):
@@ -113,7 +125,7 @@ def table(dt_rows: list[dict], reference: float = REFERENCE) -> tuple[list[list[
                    f"{c['failed']} case{'s' if c['failed'] > 1 else ''} failed" if c["failed"] else
                    {True: "same within the seed scatter", False: "differs", None: "not complete"}[c["safe"]])
         out.append([f"{r['dt_fraction']:.1f}", seeds(r["e_UC3"], "e"), shift(c, "e_UC3", "e"),
-                    "".join(LETTER.get(x, "·") if x else "–" for x in r["response_UC3"]),
+                    _letters(r["response_UC3"]),
                     seeds(r["e_UC1"], "e"), shift(c, "e_UC1", "e"), seeds(r["n_l"], "n"), shift(c, "n_l", "n"),
                     f"{reference / r['dt_fraction']:.2f}", verdict])
     header = ["dt fraction", "e UC3 per seed", "shift of the mean", "UC3 response per seed",
@@ -129,28 +141,19 @@ def size_claims(reference_ds, other_ds, scale: str = "ci") -> tuple[list[list[st
     (``dt_convergence_size.nc``: a larger step); then per test the response per seed (letters of
     :data:`liqdem.study.LETTER`) and the void ratio's seed mean ± sd.  The factor of each file is its
     ``config_dt_fraction`` attribute (:data:`REFERENCE` where a file predates it)."""
-    import json
-
-    from .study import LETTER
-    sym = {2: "✔", 1: "≈", 0: "✘", -1: "–"}
-
-    def step(ds):
-        return json.loads(ds.attrs["config_dt_fraction"])[0] if "config_dt_fraction" in ds.attrs else REFERENCE
-
+    from .ensemble import OUTCOME_SYMBOL
     a, b = reference_ds.sel(scale=scale), other_ds.sel(scale=scale)
     rows = []
     for cid in a["claim"].values:
         cells = [str(cid)]
         for d in (a, b):
             o = d["claim_outcome"].sel(claim=cid).values
-            cells += [" ".join(sym[int(x)] for x in o), f"{int((o == 2).sum())} of {int((o >= 0).sum())}"]
+            cells += [" ".join(OUTCOME_SYMBOL[int(x)] for x in o), f"{int((o == 2).sum())} of {int((o >= 0).sum())}"]
         rows.append(cells)
     for t in a["size_test"].values:
         cells = [f"response, {t}"]
         for d in (a, b):
-            r = d["response"].sel(size_test=t).values
-            names = response_names(r)
-            cells += ["".join(LETTER.get(x, "·") if x else "–" for x in names), ""]
+            cells += [_letters(response_names(d["response"].sel(size_test=t).values)), ""]
         rows.append(cells)
     for t in a["size_test"].values:
         cells = [f"void ratio before shear, {t}"]
@@ -159,43 +162,39 @@ def size_claims(reference_ds, other_ds, scale: str = "ci") -> tuple[list[list[st
             e = e[np.isfinite(e)]
             cells += [" ".join(f"{x:.3f}" for x in e), f"{e.mean():.3f} ± {e.std(ddof=1):.3f}" if e.size > 1 else "–"]
         rows.append(cells)
-    fa, fb = step(reference_ds), step(other_ds)
+    fa, fb = _file_step(reference_ds), _file_step(other_ds)
     n = int(a["n_particles"].values) if "n_particles" in a else None
     header = [f"{scale} scale" + (f", N = {n}" if n else ""), f"per seed, f = {fa:g}", f"reproduced, f = {fa:g}",
               f"per seed, f = {fb:g}", f"reproduced, f = {fb:g}"]
     return rows, header
 
 
-def pooled_responses(test: str, parts: list) -> dict:
-    """Per factor, the responses of ``test`` over every seed of several files: ``parts`` is a list of
-    (Dataset, factor or None) — a size-check file (dimensions size_test × scale × seed, its quick row;
-    factor None: its ``config_dt_fraction``, :data:`REFERENCE` where it predates it) or a campaign file
-    with a ``dt_fraction`` dimension (every factor in it).  Returns {factor: {seed: response name}};
-    a seed given twice for one factor must give the same response (ValueError otherwise)."""
-    import json
+def pooled_responses(test: str, files: list) -> dict:
+    """Per factor, the responses of ``test`` over every seed of several files: each is a size-check
+    file (dimensions size_test × scale × seed; its quick row, at the factor :func:`_file_step` reads)
+    or a campaign file with a ``dt_fraction`` dimension (every factor in it).  Returns {factor: {seed:
+    response name}}; a seed given twice for one factor must give the same response (ValueError
+    otherwise)."""
     out: dict = {}
 
-    def add(f, seed, name):
+    def add(f, seeds, codes):
         got = out.setdefault(float(f), {})
-        if name is None:
-            return
-        if got.get(seed, name) != name:
-            raise ValueError(f"{test} seed {seed} at f = {f}: {got[seed]} in one file, {name} in another")
-        got[seed] = name
+        for seed, name in zip((int(x) for x in seeds), response_names(codes)):
+            if name is None:
+                continue
+            if got.get(seed, name) != name:
+                raise ValueError(f"{test} seed {seed} at f = {f}: {got[seed]} in one file, {name} in another")
+            got[seed] = name
 
-    for ds, factor in parts:
+    for ds in files:
         if "size_test" in ds.dims:
-            f = factor if factor is not None else (json.loads(ds.attrs["config_dt_fraction"])[0]
-                                                   if "config_dt_fraction" in ds.attrs else REFERENCE)
             r = ds["response"].sel(size_test=test, scale="quick")
-            for s, name in zip(r["seed"].values, response_names(r.values)):
-                add(f, int(s), name)
+            add(_file_step(ds), r["seed"].values, r.values)
         else:
             d = ds.sel(test=test, scale="quick")
             for f in d["dt_fraction"].values:
-                r = d.sel(dt_fraction=f)
-                for s, name in zip(r["seed"].values, response_names(r["response"].values)):
-                    add(f, int(s), name)
+                r = d["response"].sel(dt_fraction=f)
+                add(f, r["seed"].values, r.values)
     return out
 
 

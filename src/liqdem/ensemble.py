@@ -42,6 +42,8 @@ force trends), in registry order."""
 CYCLIC_RECORDS = 3000
 """Most records of a cyclic series kept in robustness.nc (uniform thinning, last record kept)."""
 OUTCOME_CODE = {"reproduced": 2, "partly": 1, "not reproduced": 0}
+OUTCOME_SYMBOL = {2: "✔", 1: "≈", 0: "✘", -1: "–"}
+"""How the book writes a stored outcome code (−1: not evaluated)."""
 CURVE_VARS = {"q": ("Pa", "deviator stress"), "p": ("Pa", "mean effective stress"),
               "fn_mean": ("N", "mean contact normal force"), "fn_cov": ("1", "COV of contact normal forces")}
 
@@ -369,12 +371,11 @@ def build(campaigns_dir, paper_dir, out_dir, only=ENSEMBLE_FILES) -> dict[str, P
 
 def claim_table(ds: xr.Dataset) -> list[list[str]]:
     """Rows (claim, ✔ count, ≈ count, ✘ count, per-seed symbols) of robustness.nc's claim outcomes."""
-    sym = {2: "✔", 1: "≈", 0: "✘", -1: "–"}
     rows = []
     for k, cid in enumerate(ds["claim"].values):
         o = ds["claim_outcome"].values[:, k]
         rows.append([str(cid), str(int((o == 2).sum())), str(int((o == 1).sum())), str(int((o == 0).sum())),
-                     " ".join(sym[int(x)] for x in o)])
+                     " ".join(OUTCOME_SYMBOL[int(x)] for x in o)])
     return rows
 
 

@@ -11,10 +11,11 @@ def caveats(ds) -> list[str]:
     if int(ds.attrs.get("preparation_converged", 1)) == 0:
         out.append("WARNING: the preparation of this sample did not converge (run with --allow-unconverged)")
     if int(ds.attrs.get("q_amplitude_reached", 1)) == 0:
-        q1 = ds["q"].values[ds["cycle"].values == 1]
+        first = ds["cycle"].values == 1
+        q1 = ds["q"].values[first]
         # api.amplitude_reached keeps cycle 1 as the liquefaction cycle only when p' fell by the r_u rule in it
         fate = ("no liquefaction cycle" if int(ds.attrs.get("initial_liquefaction_cycle", -1)) <= 0 else
-                f"p' fell to {ds['p'].values[ds['cycle'].values == 1].min() / 1e3:.2f} kPa in it, so the pore-"
+                f"p' fell to {ds['p'].values[first].min() / 1e3:.2f} kPa in it, so the pore-"
                 "pressure rule puts initial liquefaction in cycle 1")
         out.append(f"WARNING: the deviator amplitude {float(ds.attrs['q_amplitude']) / 1e3:g} kPa was not reached "
                    f"(q between {q1.min() / 1e3:.1f} and {q1.max() / 1e3:.1f} kPa in cycle 1 before the axial "
