@@ -18,6 +18,7 @@ import math
 
 import numpy as np
 
+from .kernels.libm import acos_each, asin_each
 from .packing import cubes, elementwise
 
 NODES = 24
@@ -53,7 +54,7 @@ _ONE_MINUS_COS, _SIN = 1.0 - elementwise(math.cos, _THETA), elementwise(math.sin
 def _half_disk(c, rho):
     """Area of the part x ≥ c of a disk of radius ``rho`` centred at 0 (arrays broadcast)."""
     u = np.clip(c / np.where(rho > 0, rho, 1.0), -1.0, 1.0)
-    return np.where(rho > 0, rho * rho * (elementwise(math.acos, u) - u * np.sqrt(1.0 - u * u)), 0.0)
+    return np.where(rho > 0, rho * rho * (acos_each(u) - u * np.sqrt(1.0 - u * u)), 0.0)
 
 
 def _quadrant(a, b, rho):
@@ -64,7 +65,7 @@ def _quadrant(a, b, rho):
 
     def prim(x):    # ∫ sqrt(ρ² − x²) dx
         s = np.sqrt(np.maximum(rr - x * x, 0.0))
-        return 0.5 * (x * s + rr * elementwise(math.asin, np.clip(x / np.where(rho > 0, rho, 1.0), -1.0, 1.0)))
+        return 0.5 * (x * s + rr * asin_each(np.clip(x / np.where(rho > 0, rho, 1.0), -1.0, 1.0)))
     return np.where(inside, prim(xm) - prim(a) - b * (xm - a), 0.0)
 
 

@@ -104,3 +104,17 @@ def test_the_gauss_legendre_rule_is_numpys_and_exact_to_degree_2n_minus_1(n):
     for k in range(2 * n):
         exact = 0.0 if k % 2 else 2.0 / (k + 1)
         assert np.sum(w * x ** k) == pytest.approx(exact, abs=1e-14)
+
+
+def test_the_compiled_arccos_and_arcsin_are_the_c_librarys_bits():
+    """kernels.libm gives exactly the C library's values (packing.elementwise of math.acos/asin), on the
+    domain's ends, signed zeros, subnormals and a million random points, for any shape and stride."""
+    from liqdem.kernels.libm import acos_each, asin_each
+    from liqdem.packing import elementwise
+    ends = [-1.0, 1.0, 0.0, -0.0, 5e-324, -5e-324, np.nextafter(1.0, 0.0), np.nextafter(-1.0, 0.0), 0.5]
+    x = np.concatenate([ends, np.random.default_rng(7).uniform(-1.0, 1.0, 1_000_000)])
+    for compiled, fn in ((acos_each, math.acos), (asin_each, math.asin)):
+        for a in (x, x[:-1].reshape(-1, 4, 2), x[::3]):
+            got, want = compiled(a), elementwise(fn, a)
+            assert got.shape == a.shape
+            assert np.array_equal(got.view(np.int64), want.view(np.int64))
