@@ -5,6 +5,8 @@ import sys
 
 import pytest
 
+import liqdem.api
+from liqdem import cli
 from liqdem.cli import main
 
 
@@ -127,3 +129,18 @@ def test_the_time_step_factor_reaches_the_case_and_is_refused_outside_its_range(
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "--dt-fraction" in err[0] and "[0.001, 0.5]" in err[0]
     assert not any(tmp_path.iterdir())
+
+
+@pytest.mark.parametrize("command, argv, says", [
+    ("prepare", ["prepare", "UC1", "--scale", "ci", "--out", "{d}/UC1.sample.nc", "--quiet"], "rerun to prepare again"),
+    ("run", ["run", "UC1", "--scale", "ci", "--out", "{d}", "--quiet"], "rerun with --resume"),
+])
+def test_ctrl_c_says_how_each_command_goes_on(command, argv, says, tmp_path, monkeypatch, capsys):
+    """A Ctrl-C ends a command with status 130 and one line saying how that command continues: prepare has
+    no checkpoint and no --resume, run has both."""
+    def interrupted(*a, **k):
+        raise KeyboardInterrupt
+    monkeypatch.setattr(liqdem.api, "prepare_case" if command == "prepare" else "run_case", interrupted)
+    assert cli.main([a.format(d=tmp_path) for a in argv]) == 130
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err[-1] == f"liqdem: {cli.INTERRUPTED[command]}" and says in err[-1]

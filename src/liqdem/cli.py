@@ -463,11 +463,21 @@ EXIT_CODES = (
     (NumericalInstability, 3, lambda e: f"numerical instability, nothing written: {_one_line(e)}"),
     (DiskFullError, 4, lambda e: e.strerror),
     (OSError, 4, lambda e: f"cannot write or read {e.filename or ''}: {_one_line(e.strerror or e)}"),
-    (KeyboardInterrupt, 130, lambda e: "interrupted; rerun with --resume to continue from the last checkpoint"),
+    (KeyboardInterrupt, 130, None),
 )
 """(exception types, exit status, the one line printed) of the errors a command ends with, first match
-wins: 2 bad input, 3 a numerical blow-up, 4 the file system, 130 Ctrl-C; anything else is a bug and
-keeps its traceback."""
+wins: 2 bad input, 3 a numerical blow-up, 4 the file system, 130 Ctrl-C (its line is the command's entry
+of :data:`INTERRUPTED`); anything else is a bug and keeps its traceback."""
+
+INTERRUPTED = {
+    "run": "interrupted; rerun with --resume to continue from the last checkpoint (from the start if the "
+           "run had written none yet)",
+    "campaign": "interrupted; rerun the same command to continue (finished cases are kept, the others "
+                "resume from their checkpoints)",
+    "prepare": "interrupted; rerun to prepare again (a preparation keeps no checkpoint; a sample written "
+               "before the interrupt is reused)",
+}
+"""What a Ctrl-C leaves and how to go on, per command (the others write nothing or write atomically)."""
 
 
 def main(argv=None) -> int:
@@ -484,7 +494,8 @@ def main(argv=None) -> int:
         except (Exception, KeyboardInterrupt) as exc:  # noqa: BLE001 - the known ones become one line
             for types, code, text in EXIT_CODES:
                 if isinstance(exc, types):
-                    print(f"liqdem: {text(exc)}", file=sys.stderr)
+                    line = text(exc) if text else INTERRUPTED.get(args.command, "interrupted")
+                    print(f"liqdem: {line}", file=sys.stderr)
                     return code
             raise
 
