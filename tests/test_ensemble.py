@@ -58,6 +58,12 @@ def test_robustness_file(campaigns, tmp_path):
     old = ds.copy()
     old.attrs = {k: v for k, v in ds.attrs.items() if not k.startswith("config_")}
     assert "before the files recorded" in ensemble.default_mismatch(old)
+    # the samples' void ratios before shear, global and interior, as the runs' histories give them
+    e = ensemble.sample_void_ratios(ds)
+    assert list(e) == ["UC1", "UC2", "UC3"] and list(e["UC2"][0]) == [1, 2]
+    assert e["UC2"][1][1] == float(h.attrs["void_ratio_before_shear"])
+    assert e["UC2"][2][1] == float(h["void_ratio_interior"].values[0])
+    assert np.isfinite(e["UC1"][2]).all() and np.isfinite(e["UC3"][2]).all()
 
 
 def test_csr_and_size_files(campaigns, tmp_path):

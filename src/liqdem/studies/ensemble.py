@@ -112,13 +112,16 @@ def robustness(spec_path) -> xr.Dataset:
     series = {v: np.full((len(seeds), CYCLIC_RECORDS + 1), np.nan) for v in ("time", "q", "p", "fn_mean", "fn_cov", "cycle")}
     ncyc = 40
     table = {v: np.full((len(seeds), ncyc), np.nan) for v in ("double_amplitude_strain",)}
-    scal = {v: np.full((len(MONOTONIC) + 1, len(seeds)), np.nan) for v in ("void_ratio_before_shear", "q_peak")}
+    scal = {v: np.full((len(MONOTONIC) + 1, len(seeds)), np.nan)
+            for v in ("void_ratio_before_shear", "void_ratio_interior_before_shear", "q_peak")}
     n_liq = np.full(len(seeds), np.nan)
     outcome = np.full((len(seeds), len(CLAIM_IDS)), -1, dtype=np.int8)
     for b, s in enumerate(seeds):
         for a, t in enumerate(MONOTONIC + ("UC1-cyclic",)):
             if (t, s) in hists:
                 scal["void_ratio_before_shear"][a, b] = float(hists[t, s].attrs["void_ratio_before_shear"])
+                if "void_ratio_interior" in hists[t, s]:
+                    scal["void_ratio_interior_before_shear"][a, b] = float(hists[t, s]["void_ratio_interior"].values[0])
                 scal["q_peak"][a, b] = float(hists[t, s]["q"].max())
         cyc = hists.get(("UC1-cyclic", s))
         if cyc is not None:
@@ -140,7 +143,8 @@ def robustness(spec_path) -> xr.Dataset:
                                            {"units": "1", "long_name": "double-amplitude axial strain of each cycle"})
     data["cyc_initial_liquefaction_cycle"] = (("seed",), n_liq, {"units": "1", "long_name": "cycle of initial liquefaction (NaN: none)"})
     for v, arr in scal.items():
-        data[v] = (("test_all", "seed"), arr, {"units": "1" if v.startswith("void") else "Pa", "long_name": v.replace("_", " ")})
+        data[v] = (("test_all", "seed"), arr, {"units": "1" if v.startswith("void") else "Pa", "long_name": v.replace("_", " ")
+                                               + (" (walls; NaN for a periodic cell)" if "interior" in v else "")})
     data["claim_outcome"] = (("seed", "claim"), outcome, {"units": "1", "long_name": "claim outcome per seed",
                              "flag_values": np.array([-1, 0, 1, 2], np.int8),
                              "flag_meanings": "not_evaluated not_reproduced partly reproduced"})
@@ -150,6 +154,21 @@ def robustness(spec_path) -> xr.Dataset:
     ds = xr.Dataset(data, coords=coords)
     ds.attrs.update(_provenance(files))
     return ds
+
+
+def sample_void_ratios(ds: xr.Dataset) -> dict:
+    """{sample: (seeds, global e, interior e)} of the monotonic samples of a compact ensemble file
+    (:func:`robustness`): the seeds whose case is in the file and their void ratios before shear (1),
+    as arrays; the interior is NaN where the file has none (a periodic cell, or an older file)."""
+    out = {}
+    inner = ds.get("void_ratio_interior_before_shear")
+    for t in MONOTONIC:
+        e = ds["void_ratio_before_shear"].sel(test_all=t).values.astype(float)
+        done = np.isfinite(e)
+        ei = inner.sel(test_all=t).values.astype(float) if inner is not None else np.full(e.shape, np.nan)
+        if done.any():
+            out[t] = (ds["seed"].values[done].astype(int), e[done], ei[done])
+    return out
 
 
 def csr_curve(csr_spec, robustness_spec) -> xr.Dataset:
