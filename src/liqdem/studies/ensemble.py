@@ -171,6 +171,14 @@ def sample_void_ratios(ds: xr.Dataset) -> dict:
     return out
 
 
+def seeds_per_test(ds: xr.Dataset) -> dict[str, list[int]]:
+    """{test: the seeds whose case is in a compact ensemble file (:func:`robustness`)}, for the three
+    monotonic tests and UC1-cyclic; a campaign combined part way has fewer for some tests."""
+    e = ds["void_ratio_before_shear"]
+    return {str(t): [int(s) for s, v in zip(ds["seed"].values, e.sel(test_all=t).values) if np.isfinite(v)]
+            for t in ds["test_all"].values}
+
+
 def csr_curve(csr_spec, robustness_spec) -> xr.Dataset:
     """Cycles to initial liquefaction against the cyclic amplitude (both campaigns' UC1-cyclic cases)."""
     files = case_files(csr_spec)
