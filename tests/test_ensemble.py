@@ -129,3 +129,18 @@ def test_the_command_refuses_an_unknown_file_name(capsys):
     with pytest.raises(SystemExit) as e:
         ensemble.main(["--only", "robustness,bogus"])
     assert e.value.code == 2 and "--only: bogus not one of robustness, csr, size" in capsys.readouterr().err
+
+
+def test_sample_void_ratios_and_runs_of_a_file_combined_part_way():
+    """A paper-size file combined part way: UC2 not run for seed 2, UC1 only as UC1-cyclic for seed 2 (the
+    same sample); the samples' e and the seeds per test say so."""
+    nan = np.nan
+    e = np.array([[0.78, nan], [0.83, nan], [0.84, 0.85], [0.78, 0.79]])
+    ds = xr.Dataset({"void_ratio_before_shear": (("test_all", "seed"), e),
+                     "void_ratio_interior_before_shear": (("test_all", "seed"), e - 0.05)},
+                    coords={"test_all": ["UC1", "UC2", "UC3", "UC1-cyclic"], "seed": [1, 2]})
+    assert ensemble.seeds_per_test(ds) == {"UC1": [1], "UC2": [1], "UC3": [1, 2], "UC1-cyclic": [1, 2]}
+    got = ensemble.sample_void_ratios(ds)
+    assert list(got["UC1"][0]) == [1, 2] and np.array_equal(got["UC1"][1], [0.78, 0.79])
+    assert np.allclose(got["UC1"][2], [0.73, 0.74])
+    assert list(got["UC2"][0]) == [1] and list(got["UC3"][0]) == [1, 2]

@@ -159,13 +159,18 @@ def robustness(spec_path) -> xr.Dataset:
 def sample_void_ratios(ds: xr.Dataset) -> dict:
     """{sample: (seeds, global e, interior e)} of the monotonic samples of a compact ensemble file
     (:func:`robustness`): the seeds whose case is in the file and their void ratios before shear (1),
-    as arrays; the interior is NaN where the file has none (a periodic cell, or an older file)."""
+    as arrays; the interior is NaN where the file has none (a periodic cell, or an older file).  UC1's
+    sample is also UC1-cyclic's: a seed with only the cyclic test counts for it."""
     out = {}
     inner = ds.get("void_ratio_interior_before_shear")
+
+    def values(var, t):
+        v = var.sel(test_all=t).values.astype(float)
+        return np.where(np.isfinite(v), v, var.sel(test_all="UC1-cyclic").values) if t == "UC1" else v
     for t in MONOTONIC:
-        e = ds["void_ratio_before_shear"].sel(test_all=t).values.astype(float)
+        e = values(ds["void_ratio_before_shear"], t)
         done = np.isfinite(e)
-        ei = inner.sel(test_all=t).values.astype(float) if inner is not None else np.full(e.shape, np.nan)
+        ei = values(inner, t) if inner is not None else np.full(e.shape, np.nan)
         if done.any():
             out[t] = (ds["seed"].values[done].astype(int), e[done], ei[done])
     return out
