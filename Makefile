@@ -140,7 +140,7 @@ lab: $(STAMP)
 # so `make book` does not rerun these campaigns; this target regenerates them.
 # The model-form study (book: model chapter) is three campaigns, one per rolling reading, whose combined
 # files are copied as they are, plus the preparation checks (rate halving, paper-scale walled samples).
-BEYOND_CAMPAIGNS := size_ci robustness csr dt_convergence_size paper_size_default
+BEYOND_CAMPAIGNS := size_ci robustness csr dt_convergence_size paper_size_default paper_size_default_rate
 MODEL_FORM := contact_radius overlap length
 # campaigns whose combined file the book reads as it is (rate cap, time step, the calibrated length row);
 # a campaign with failed cases exits 1 but still writes its file, which records them

@@ -27,7 +27,10 @@ def campaigns(tmp_path_factory):
                                                 "  seed: [1]\n  scale: [ci]\n  dt_fraction: [0.25]\n" + COMMON)
     (d / "paper_size_default.yaml").write_text("name: paper_size_default\nout: psd\ngrid:\n"
                                                "  test: [UC1, UC2, UC3, UC1-cyclic]\n  seed: [1]\n  scale: [ci]\n" + COMMON)
-    for name in ("robustness", "csr", "size_ci", "dt_convergence_size", "paper_size_default"):
+    (d / "paper_size_default_rate.yaml").write_text("name: paper_size_default_rate\nout: psdr\ngrid:\n  test: [UC3]\n"
+                                                    "  seed: [1]\n  scale: [ci]\n  monotonic_inertial_number: [0.0005]\n"
+                                                    + COMMON)
+    for name in ("robustness", "csr", "size_ci", "dt_convergence_size", "paper_size_default", "paper_size_default_rate"):
         r = run_campaign(d / f"{name}.yaml", workers=2, quiet=True)
         assert r["failed"] == 0, r["failures"]
     return d
@@ -108,6 +111,12 @@ def test_csr_and_size_files(campaigns, tmp_path):
     from liqdem.params import Integration
     assert json.loads(dt_ci.attrs["config_dt_fraction"]) == [0.25]
     assert json.loads(size.attrs["config_dt_fraction"]) == [Integration().dt_fraction]
+    # UC3 at half the inertial number on the paper-size ensemble's own sample (the shared samples folder)
+    from liqdem.studies import rate_check
+    pairs = rate_check.monotonic_pairs(xr.load_dataset(paths["paper_size_default"]),
+                                       xr.load_dataset(paths["paper_size_default_rate"]))
+    assert [r["seed"] for r in pairs] == [1] and pairs[0]["same_sample"]
+    assert rate_check.monotonic_verdict(pairs)["n"] == 1
     for p in paths.values():
         assert p.stat().st_size < 2e6
         with xr.open_dataset(p) as d:

@@ -39,3 +39,25 @@ def test_pairs_and_verdicts(tmp_path):
     rows, header = rate_check.table(tmp_path)
     assert len(rows) == 9 and all(len(r) == len(header) for r in rows)
     assert rows[6][2:4] == ["15", "none"] and rows[2][3] == "–"
+
+
+def test_the_monotonic_rate_check_pairs_seeds_and_counts_the_shift_of_flow():
+    """UC3 at two rates from compact ensemble files (here the committed quick ensemble against itself, then
+    with seed 2's curve replaced by seed 1's flow): responses per seed, the same samples recognised, and
+    the count shift judged against one standard error of a difference of two fractions."""
+    from liqdem.studies import figures
+    ds = xr.load_dataset(figures.repo_root() / "book" / "data" / "beyond" / "robustness.nc")
+    same = rate_check.monotonic_pairs(ds, ds)
+    assert [r["seed"] for r in same] == [1, 2, 3, 4, 5] and all(r["same_sample"] for r in same)
+    assert [r["full"]["response"] for r in same] == ["flows", "qss_then_dilation", "flows", "flows", "flows"]
+    v = rate_check.monotonic_verdict(same)
+    assert v["same"] == 5 and v["shift"] == 0.0 and v["within"] and v["inertial_number"] == 5e-4
+    half = ds.copy(deep=True)
+    for var in ("rob_q", "rob_p", "rob_fn_mean", "rob_fn_cov"):
+        half[var].loc[dict(test="UC3", seed=2)] = ds[var].sel(test="UC3", seed=1).values
+    rows = rate_check.monotonic_pairs(ds, half)
+    assert rows[1]["half"]["response"] == "flows" and rows[1]["half"]["p_min"] == rows[0]["full"]["p_min"]
+    v = rate_check.monotonic_verdict(rows)
+    tol = np.sqrt(0.9 * 0.1 * (1 / 5 + 1 / 5))      # pooled fraction 9 of 10
+    assert v["same"] == 4 and np.isclose(v["shift"], 0.2) and np.isclose(v["tolerance"], tol) and not v["within"]
+    assert rate_check.monotonic_pairs(ds, None) == [] and rate_check.monotonic_verdict([]) is None

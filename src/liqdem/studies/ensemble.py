@@ -379,7 +379,7 @@ def default_mismatch(ds: xr.Dataset) -> str | None:
     return "; ".join(why) or None
 
 
-ENSEMBLE_FILES = ("robustness", "csr", "size", "dt_convergence_size", "paper_size_default")
+ENSEMBLE_FILES = ("robustness", "csr", "size", "dt_convergence_size", "paper_size_default", "paper_size_default_rate")
 DT_SIZE_VARS = ("void_ratio_before_shear", "void_ratio_interior_before_shear", "response", "claim_outcome",
                 "n_particles")
 """What dt_convergence_size.nc keeps of the size check's variables: the monotonic tests at ci and quick
@@ -394,9 +394,10 @@ def check_only(only) -> None:
 
 
 def build(campaigns_dir, paper_dir, out_dir, only=ENSEMBLE_FILES) -> dict[str, Path]:
-    """Write robustness.nc, csr.nc, size.nc, dt_convergence_size.nc and paper_size_default.nc (the default
-    configuration's paper-size ensemble, the layout of robustness.nc) — those named in ``only`` — into
-    ``out_dir`` from the campaign outputs."""
+    """Write robustness.nc, csr.nc, size.nc, dt_convergence_size.nc, paper_size_default.nc (the default
+    configuration's paper-size ensemble, the layout of robustness.nc) and paper_size_default_rate.nc (its
+    UC3 at half the inertial number, the same layout) — those named in ``only`` — into ``out_dir`` from
+    the campaign outputs."""
     c = Path(campaigns_dir)
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
@@ -406,7 +407,8 @@ def build(campaigns_dir, paper_dir, out_dir, only=ENSEMBLE_FILES) -> dict[str, P
               "size": lambda: size_check(c / "size_ci.yaml", c / "robustness.yaml", paper_dir),
               "dt_convergence_size": lambda: size_check(c / "dt_convergence_size.yaml", c / "dt_convergence_size.yaml",
                                                         None)[list(DT_SIZE_VARS)],
-              "paper_size_default": lambda: robustness(c / "paper_size_default.yaml")}
+              "paper_size_default": lambda: robustness(c / "paper_size_default.yaml"),
+              "paper_size_default_rate": lambda: robustness(c / "paper_size_default_rate.yaml")}
     made = {name: makers[name]() for name in ENSEMBLE_FILES if name in only}
     paths = {}
     for name, ds in made.items():

@@ -12,6 +12,12 @@ campaigns rerun UC1-cyclic on the same samples with the cap halved to 5e-4:
 If N_L is a property of the sample and not of the loading rate, halving the cap leaves it unchanged
 (within a cycle: the cycle in which the criterion is met can move by one when the path is slightly
 different).  Inputs are the combined files in ``book/data/beyond/``; a missing file gives dashes.
+
+The monotonic rate at the paper's size (:func:`monotonic_pairs`): UC3 of the default's paper-size
+ensemble (``paper_size_default.nc``, I = 1e-3) against the same samples sheared at I = 5e-4
+(``paper_size_default_rate.nc``, both compact ensemble files), judged as the time-step check is: the
+fraction of seeds that flow may move by at most one standard error of a difference of two fractions
+(:func:`liqdem.studies.dt_check.count_shift`).
 """
 
 from __future__ import annotations
@@ -21,7 +27,8 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from . import study
+from . import outcomes, study
+from .dt_check import count_shift
 from ..campaign import done_values
 
 SEEDS = (1, 2, 3)
@@ -90,3 +97,44 @@ def table(beyond) -> tuple[list[list[str]], list[str]]:
             rows.append([p["label"] if k == 0 else "", s, study.fmt_cycle(p["full"][k]),
                          study.fmt_cycle(p["half"][k]), v if k == 0 else ""])
     return rows, ["configuration", "seed", "N_L at I ≤ 1e-3", "N_L at I ≤ 5e-4", "halving the cap"]
+
+
+INERTIAL = {"full": 1e-3, "half": 5e-4}
+"""The monotonic inertial numbers of the paper-size rate check: the protocol's and half of it."""
+
+
+def monotonic_pairs(full: xr.Dataset | None, half: xr.Dataset | None, test: str = "UC3") -> list[dict]:
+    """Per seed in both compact files: ``seed``, ``e`` (before shear, 1), ``same_sample`` (both files'
+    e equal: the same packing sheared at both rates), and for ``full`` and ``half``
+    the response (today's classifier on the stored curve), the smallest p' and the last q (Pa); [] when a
+    file is missing."""
+    if full is None or half is None:
+        return []
+    resp = {k: dict(zip((int(s) for s in ds["seed"].values), outcomes.responses(ds)[test]))
+            for k, ds in (("full", full), ("half", half))}
+    out = []
+    for s in sorted(set(resp["full"]) & set(resp["half"])):
+        if resp["full"][s] is None or resp["half"][s] is None:
+            continue
+        e = [float(ds["void_ratio_before_shear"].sel(test_all=test, seed=s)) for ds in (full, half)]
+        row = {"seed": s, "e": e[0], "same_sample": e[0] == e[1]}
+        for k, ds in (("full", full), ("half", half)):
+            p, q = (ds[v].sel(test=test, seed=s).values for v in ("rob_p", "rob_q"))
+            ok = np.isfinite(p) & np.isfinite(q)
+            row[k] = {"response": resp[k][s], "p_min": float(p[ok].min()), "q_end": float(q[ok][-1])}
+        out.append(row)
+    return out
+
+
+def monotonic_verdict(rows: list[dict], response: str = "flows") -> dict | None:
+    """The count shift of ``response`` from I = 1e-3 to 5e-4 over the seeds of :func:`monotonic_pairs`
+    (:func:`~liqdem.studies.dt_check.count_shift`'s dict for the half rate, keyed ``inertial_number``
+    instead of ``dt_fraction``; ``within`` the verdict), and ``same``, the number of seeds whose response
+    did not change; None without rows."""
+    if not rows:
+        return None
+    by_rate = {INERTIAL[k]: {r["seed"]: r[k]["response"] for r in rows} for k in ("full", "half")}
+    shift = next(c for c in count_shift(by_rate, response, reference=INERTIAL["full"])
+                 if c["dt_fraction"] == INERTIAL["half"])
+    shift["inertial_number"] = shift.pop("dt_fraction")
+    return {**shift, "same": sum(r["full"]["response"] == r["half"]["response"] for r in rows)}
