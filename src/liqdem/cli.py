@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numba
 
-from . import api, knobs, paper
+from . import api, knobs, ncio, paper
 from .api import PreparationWarning, RunRefused
 from .campaign import run_campaign
 from .export import export
@@ -490,6 +490,9 @@ def main(argv=None) -> int:
             warnings.simplefilter("always", category)
         warnings.showwarning = _show_warning
         try:
+            if args.command in ("run", "prepare"):       # Ctrl-C taken at the next decision, never mid-write
+                with ncio.interrupts_deferred():
+                    return handlers[args.command](args)
             return handlers[args.command](args)
         except (Exception, KeyboardInterrupt) as exc:  # noqa: BLE001 - the known ones become one line
             for types, code, text in EXIT_CODES:

@@ -168,6 +168,47 @@ def _disk_full(exc: BaseException, directory: Path) -> bool:
         return False
 
 
+_DEFERRING: list[list] = []
+"""The Ctrl-Cs noted by the active :func:`interrupts_deferred` blocks (main thread only), innermost last."""
+
+
+@contextlib.contextmanager
+def interrupts_deferred():
+    """Hold Ctrl-C (SIGINT) for a whole command: the first is noted and raised as KeyboardInterrupt at
+    the next poll (:func:`raise_if_interrupted`: each decision of a test, each check of a preparation
+    stage, the end of each write) or when the block ends; a second one raises at once.
+
+    A KeyboardInterrupt raised at an arbitrary moment can land in a finaliser of xarray's file cache
+    while it holds the HDF5 lock: the finaliser swallows it and the lock stays held, so the next write
+    waits for ever (seen as a Ctrl-C that hangs in a checkpoint write).  Raised only at the polls, it
+    never lands inside netCDF code.  Outside the main thread the block runs as it is."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    caught: list = []
+
+    def note(signum, frame):
+        caught.append(signum)
+        if len(caught) > 1:
+            raise KeyboardInterrupt
+        os.write(2, b"liqdem: interrupt noted, stopping at the next decision (Ctrl-C again to stop at once)\n")
+    previous = signal.signal(signal.SIGINT, note)
+    _DEFERRING.append(caught)
+    try:
+        yield
+    finally:
+        _DEFERRING.pop()
+        signal.signal(signal.SIGINT, previous)
+    if caught:
+        raise KeyboardInterrupt
+
+
+def raise_if_interrupted() -> None:
+    """Raise KeyboardInterrupt if a Ctrl-C was noted by the innermost :func:`interrupts_deferred` block."""
+    if _DEFERRING and _DEFERRING[-1]:
+        raise KeyboardInterrupt
+
+
 @contextlib.contextmanager
 def interrupt_after_write():
     """Hold a Ctrl-C (SIGINT) that arrives inside the block until the block is done, then raise it.
@@ -178,6 +219,10 @@ def interrupt_after_write():
     the block runs as it is."""
     if threading.current_thread() is not threading.main_thread():
         yield
+        return
+    if _DEFERRING:                    # a command holds Ctrl-C already: go on to its next poll
+        yield
+        raise_if_interrupted()
         return
     caught = []
     previous = signal.signal(signal.SIGINT, lambda signum, frame: caught.append(signum))

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..control import CellControl
+from ..ncio import raise_if_interrupted
 
 
 @dataclass
@@ -46,6 +47,7 @@ def run_until(sim, name: str, done, max_steps: int, check_every: int = 200, prog
     while not ok and sim.step - start < max_steps:
         to_boundary = check_every - sim.step % check_every
         sim.run(to_boundary)
+        raise_if_interrupted()
         m = sim.measure()
         ok = bool(done(m))
         if progress is not None:

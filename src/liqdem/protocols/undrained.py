@@ -27,6 +27,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..control import AxisControl, CellControl, SquareWaveDeviator, WallControl
+from ..ncio import raise_if_interrupted
 from ..paper import TABLE1
 from ..paramspec import Declared, param
 from ..params import check_range
@@ -203,6 +204,7 @@ class _Checkpointer:
         self.last = time.monotonic()
 
     def maybe(self, sim, rec, state, force=False):
+        raise_if_interrupted()        # a Ctrl-C held by the command ends the run here, between writes
         if self.out is None or self.every_s is None:
             return
         if force or time.monotonic() - self.last >= self.every_s:
