@@ -106,6 +106,28 @@ def test_a_second_writer_of_an_output_is_refused_at_once(tmp_path):
         pass
 
 
+def _interrupt_after_first_checkpoint(cmd, d, rng, env, k):
+    """Start ``cmd``, send SIGINT at a random moment 0-1.5 s after its first checkpoint of ``d/UC1.nc``;
+    returns (seconds from the signal to the exit, exit status, stderr), or None if it ended first."""
+    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
+    deadline = time.time() + 120
+    while not (d / "UC1.nc.ckpt.nc").exists() and time.time() < deadline and p.poll() is None:
+        time.sleep(0.05)
+    time.sleep(rng.uniform(0.0, 1.5))
+    if p.poll() is not None:
+        p.communicate()
+        return None                                      # finished before the signal: nothing to interrupt
+    p.send_signal(signal.SIGINT)
+    t0 = time.time()
+    try:
+        _, err = p.communicate(timeout=30)
+    except subprocess.TimeoutExpired:           # a hang: have the child print where every thread is
+        p.send_signal(signal.SIGABRT)
+        _, err = p.communicate(timeout=60)
+        pytest.fail(f"try {k}: no exit 30 s after SIGINT; the child's threads when aborted:\n{err[-8000:]}")
+    return time.time() - t0, p.returncode, err
+
+
 def test_ctrl_c_at_random_moments_of_checkpointing_ends_the_run_within_seconds(small_sample, tmp_path):
     """SIGINT while a run checkpoints at every decision: the process ends by itself within a few seconds,
     says how to resume, and leaves no temporary file; the checkpoint it kept resumes."""
@@ -118,25 +140,39 @@ def test_ctrl_c_at_random_moments_of_checkpointing_ends_the_run_within_seconds(s
         shutil.copyfile(src, d / "UC1.sample.nc")
         cmd = LIQDEM + ["run", "UC1", "--scale", "ci", "--n-particles", "120", "--out", str(d), "--quiet",
                         "--checkpoint-every", "0"]
-        p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
-        deadline = time.time() + 120
-        while not (d / "UC1.nc.ckpt.nc").exists() and time.time() < deadline and p.poll() is None:
-            time.sleep(0.05)
-        time.sleep(rng.uniform(0.0, 1.5))
-        if p.poll() is not None:
-            continue                                     # finished before the signal: nothing to interrupt
-        p.send_signal(signal.SIGINT)
-        t0 = time.time()
-        try:
-            _, err = p.communicate(timeout=30)
-        except subprocess.TimeoutExpired:       # a hang: have the child print where every thread is
-            p.send_signal(signal.SIGABRT)
-            _, err = p.communicate(timeout=60)
-            pytest.fail(f"try {k}: no exit 30 s after SIGINT; the child's threads when aborted:\n{err[-8000:]}")
-        assert time.time() - t0 < 10 and p.returncode == 130, err
+        got = _interrupt_after_first_checkpoint(cmd, d, rng, env, k)
+        if got is None:
+            continue
+        seconds, rc, err = got
+        assert seconds < 10 and rc == 130, err
         assert "rerun with --resume" in err
         assert not [f for f in os.listdir(d) if ".tmp" in f]
         r = subprocess.run(cmd + ["--resume"], capture_output=True, text=True, env=env, timeout=600)
+        assert r.returncode == 0 and validate_file(d / "UC1.nc") == [], r.stderr
+
+
+def test_ctrl_c_in_the_python_api_stops_at_a_decision_and_the_checkpoint_resumes(small_sample, tmp_path):
+    """The same through ``api.run_case``, as a notebook's interrupt sends it: KeyboardInterrupt within
+    seconds, no temporary file, and ``resume=True`` finishes from the checkpoint kept."""
+    c, src = small_sample
+    rng = random.Random(2026)
+    env = {**os.environ, "NUMBA_NUM_THREADS": "1", "PYTHONFAULTHANDLER": "1"}
+    code = ("import sys; from liqdem import api, presets; "
+            "c = presets.case('UC1', 'ci', 1, n_particles=120); "
+            "api.run_case(c, sys.argv[1], checkpoint_every_s=0, resume=len(sys.argv) > 2)")
+    for k in range(2):
+        d = tmp_path / f"a{k}"
+        d.mkdir()
+        shutil.copyfile(src, d / "UC1.sample.nc")
+        got = _interrupt_after_first_checkpoint([sys.executable, "-c", code, str(d)], d, rng, env, k)
+        if got is None:
+            continue
+        seconds, rc, err = got
+        assert seconds < 10 and rc != 0 and "KeyboardInterrupt" in err, err
+        assert "interrupt noted" in err
+        assert not [f for f in os.listdir(d) if ".tmp" in f]
+        r = subprocess.run([sys.executable, "-c", code, str(d), "resume"], capture_output=True, text=True,
+                           env=env, timeout=600)
         assert r.returncode == 0 and validate_file(d / "UC1.nc") == [], r.stderr
 
 

@@ -27,7 +27,7 @@ import numpy as np
 import xarray as xr
 
 from .checkpoint import from_dataset, save_sample
-from .ncio import read_dataset, remove_stale_temps, write_dataset
+from .ncio import interrupts_deferred, read_dataset, remove_stale_temps, write_dataset
 from .presets import Case, sample_of
 from .protocols.history import CheckpointTarget, read_checkpoint, remove_partial
 from .protocols.preparation import prepare
@@ -189,7 +189,8 @@ def prepare_case(c: Case, path, progress=None, reuse=True):
     A file at ``path`` made by another preparation is kept under its own name beside it (see
     :func:`shared_sample_path`) and reused from there when that preparation is asked for again.
     Returns (Simulation, attrs of the sample file plus ``sample_digest`` and ``sample_file``).
-    A preparation that stops at its step limit warns with :class:`PreparationWarning`.
+    A preparation that stops at its step limit warns with :class:`PreparationWarning`.  A Ctrl-C
+    (in the main thread) stops it at the next check of a stage (:func:`liqdem.ncio.interrupts_deferred`).
     """
     path = Path(path)
     check_case(c)
@@ -198,7 +199,7 @@ def prepare_case(c: Case, path, progress=None, reuse=True):
         ds = _reusable(c, path, key)
         if ds is not None:
             return _loaded(ds, path)
-    with output_lock(path):
+    with interrupts_deferred(), output_lock(path):
         return _prepare_and_save(c, path, key, progress)
 
 
@@ -268,12 +269,15 @@ def run_case(c: Case, out_dir, *, resume=False, restart=False, restart_on_mismat
     ``progress_prepare(stage, steps, measurements)`` with a :class:`liqdem.measure.Measurements`, and
     ``progress_test(fraction, state)`` (monotonic; the fraction of axial_strain_max reached) or
     ``progress_test(cycle, state)`` (cyclic) with a :class:`liqdem.measure.LoadState` (p', q, strains).
+    A Ctrl-C (in the main thread, e.g. a notebook's interrupt) raises KeyboardInterrupt at the next
+    decision of the test, never inside a write, so the last checkpoint stays whole and resumes
+    (:func:`liqdem.ncio.interrupts_deferred`; a second Ctrl-C stops at once).
     """
     check_case(c)
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     out = out_dir / f"{c.test_id}.nc"
-    with output_lock(out):
+    with interrupts_deferred(), output_lock(out):
         return _run_case(c, out_dir, out, resume, restart, restart_on_mismatch, allow_unconverged,
                          checkpoint_every_s, progress_prepare, progress_test, sample_file)
 
