@@ -104,6 +104,13 @@ def test_spec_errors_name_the_field(tmp_path):
                        ({"out": None}, "out")]:
         with pytest.raises(ParameterError, match=field.replace(".", r"\.")):
             parse_spec({**base, **bad})
+    yaml_text = tmp_path / "e.yaml"              # YAML 1.1 reads 1e9 (no decimal point) as text
+    yaml_text.write_text("name: e\nout: o\ngrid:\n  test: [UC1-cyclic]\n  seed: [1]\noverrides:\n  max_cycles: 1e9\n")
+    with pytest.raises(ParameterError, match=r"overrides\.max_cycles: '1e9' is text, not an integer.*1\.0e9"):
+        load_spec(yaml_text)
+    yaml_text.write_text("name: e\nout: o\ngrid:\n  test: [UC1]\n  seed: [1]\noverrides:\n  wall_friction: 1e308\n")
+    with pytest.raises(ParameterError, match=r"overrides\.wall_friction: '1e308' is text, not a number"):
+        load_spec(yaml_text)
     toml = tmp_path / "c.toml"
     toml.write_text('name = "t"\nout = "o"\n[grid]\nseed = [1, 2]\nq_amp_kpa = [50, 60]\ntest = ["UC1-cyclic"]\n')
     s = load_spec(toml)

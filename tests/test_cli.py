@@ -76,6 +76,15 @@ def test_bad_mu_prep_names_the_field(capsys, tmp_path):
     assert "--mu-prep" in err and "[0.0, 0.32]" in err
 
 
+@pytest.mark.parametrize("value", ["-inf", "-1e5", "-nan", "-Infinity"])
+def test_a_signed_value_that_argparse_takes_for_an_option_gets_the_range_message(capsys, tmp_path, value):
+    """``--mu-prep -inf`` used to end in argparse's "expected one argument"; it reaches the range check."""
+    assert main(["prepare", "UC1", "--mu-prep", value, "--scale", "ci", "--out", str(tmp_path / "s.nc")]) == 2
+    err = capsys.readouterr().err
+    assert "--mu-prep" in err and "[0.0, 0.32]" in err and "expected one argument" not in err
+    assert not (tmp_path / "s.nc").exists()
+
+
 def test_validate_explains_a_non_schema_file(capsys, tmp_path):
     import xarray as xr
     p = tmp_path / "other.nc"

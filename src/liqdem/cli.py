@@ -480,8 +480,32 @@ INTERRUPTED = {
 """What a Ctrl-C leaves and how to go on, per command (the others write nothing or write atomically)."""
 
 
+def signed_values_attached(argv: list[str], parser: argparse.ArgumentParser) -> list[str]:
+    """``argv`` with ``--option -inf`` (or -1e5, -nan) written ``--option=-inf``: argparse takes such a
+    value for an option and answers "expected one argument", so the range check, which names the allowed
+    range, never saw it.  Only options that take one value are joined."""
+    takes_value = set()
+    parsers = [parser]
+    while parsers:
+        for action in parsers.pop()._actions:
+            if isinstance(action, argparse._SubParsersAction):
+                parsers.extend(action.choices.values())
+            elif action.option_strings and action.nargs is None:
+                takes_value.update(action.option_strings)
+    out, i = [], 0
+    while i < len(argv):
+        if argv[i] in takes_value and i + 1 < len(argv) and argv[i + 1].startswith("-") and knobs.reads_as_number(argv[i + 1]):
+            out.append(f"{argv[i]}={argv[i + 1]}")
+            i += 2
+        else:
+            out.append(argv[i])
+            i += 1
+    return out
+
+
 def main(argv=None) -> int:
-    args = build_parser().parse_args(argv)
+    parser = build_parser()
+    args = parser.parse_args(signed_values_attached(sys.argv[1:] if argv is None else list(argv), parser))
     handlers = {"prepare": _cmd_prepare, "run": _cmd_run, "info": _cmd_info,
                 "validate": _cmd_validate, "campaign": _cmd_campaign, "params": _cmd_params,
                 "export": _cmd_export}

@@ -273,12 +273,30 @@ def case_kwargs_of_args(args, names) -> dict:
     return out
 
 
+def reads_as_number(text) -> bool:
+    """True if ``float(text)`` accepts it (``'1e9'``, ``'-inf'``, ``'nan'``)."""
+    try:
+        float(text)
+    except (TypeError, ValueError):
+        return False
+    return True
+
+
+def not_a_number(value, what: str = "a number") -> str:
+    """Why a spec value is refused where a number is expected; a text that reads as a number is YAML 1.1's
+    exponent without a decimal point (``1e9``), which PyYAML loads as a string."""
+    if isinstance(value, str) and reads_as_number(value):
+        return (f"{value!r} is text, not {what}: YAML reads an exponent without a decimal point (1e9) as text; "
+                f"write it with one (1.0e9)")
+    return f"{value!r} is not {what}"
+
+
 def check_campaign(campaign_name: str, value, where: str):
     """A campaign value of knob ``campaign_name`` as stored in a spec (float for a number that is not an
     integer knob), or :class:`ParameterError` naming ``where`` (e.g. ``campaign spec: grid.seed``)."""
     k = by_campaign_name()[campaign_name]
     if k.numeric and (isinstance(value, bool) or not isinstance(value, (int, float))):
-        raise ParameterError(f"{where}: {value!r} is not a number")
+        raise ParameterError(f"{where}: {not_a_number(value)}")
     _check(k, k.user_spec, value, where)
     if k.numeric and not k.declared.integer:
         return float(value)

@@ -78,7 +78,7 @@ def _check_value(where: str, name: str, v):
     """A grid or override value as stored (see :func:`liqdem.knobs.check_campaign`), or the error."""
     k = knobs.by_campaign_name()[name]
     if k.declared.integer and (isinstance(v, bool) or not isinstance(v, int)):
-        _err(where, f"{v!r} is not an integer")
+        _err(where, knobs.not_a_number(v, "an integer"))
     return knobs.check_campaign(name, v, f"campaign spec: {where}")
 
 
