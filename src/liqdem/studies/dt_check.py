@@ -198,8 +198,9 @@ def pooled_responses(test: str, files: list) -> dict:
     return out
 
 
-def count_shift(responses: dict, response: str, reference: float = REFERENCE) -> list[dict]:
-    """For each factor of :func:`pooled_responses`' result against ``reference``: seeds, the number and
+def count_shift(responses: dict, response: str, reference: float = REFERENCE, key: str = "dt_fraction") -> list[dict]:
+    """For each setting (``key``: the time-step factor of :func:`pooled_responses`' result, or another
+    setting such as the inertial number) against ``reference``: seeds, the number and
     fraction of seeds with ``response``, the fraction's shift, and its tolerance — one standard error of
     a difference of two fractions under no effect, √(p̄(1 − p̄)(1/n₁ + 1/n₂)) with p̄ the pooled fraction.
     For three seeds a side and p̄ = ½ that is 1.2 seeds, the 'at most one' of :func:`compare`; with
@@ -212,6 +213,6 @@ def count_shift(responses: dict, response: str, reference: float = REFERENCE) ->
         p = (k1 + k2) / (n1 + n2) if n1 + n2 else np.nan
         tol = float(np.sqrt(p * (1 - p) * (1 / n1 + 1 / n2))) if n1 and n2 else np.nan
         shift = k2 / n2 - k1 / n1 if n1 and n2 else np.nan
-        out.append({"dt_fraction": f, "seeds": sorted(got), "count": k2, "n": n2, "fraction": k2 / n2 if n2 else np.nan,
+        out.append({key: f, "seeds": sorted(got), "count": k2, "n": n2, "fraction": k2 / n2 if n2 else np.nan,
                     "shift": shift, "tolerance": tol, "within": bool(abs(shift) <= tol) if np.isfinite(tol) else None})
     return out

@@ -128,13 +128,12 @@ def monotonic_pairs(full: xr.Dataset | None, half: xr.Dataset | None, test: str 
 
 def monotonic_verdict(rows: list[dict], response: str = "flows") -> dict | None:
     """The count shift of ``response`` from I = 1e-3 to 5e-4 over the seeds of :func:`monotonic_pairs`
-    (:func:`~liqdem.studies.dt_check.count_shift`'s dict for the half rate, keyed ``inertial_number``
-    instead of ``dt_fraction``; ``within`` the verdict), and ``same``, the number of seeds whose response
-    did not change; None without rows."""
+    (:func:`~liqdem.studies.dt_check.count_shift`'s dict for the half rate, keyed ``inertial_number``;
+    ``within`` the verdict), and ``same``, the number of seeds whose response did not change; None
+    without rows."""
     if not rows:
         return None
     by_rate = {INERTIAL[k]: {r["seed"]: r[k]["response"] for r in rows} for k in ("full", "half")}
-    shift = next(c for c in count_shift(by_rate, response, reference=INERTIAL["full"])
-                 if c["dt_fraction"] == INERTIAL["half"])
-    shift["inertial_number"] = shift.pop("dt_fraction")
+    shift = next(c for c in count_shift(by_rate, response, reference=INERTIAL["full"], key="inertial_number")
+                 if c["inertial_number"] == INERTIAL["half"])
     return {**shift, "same": sum(r["full"]["response"] == r["half"]["response"] for r in rows)}
