@@ -143,9 +143,10 @@ def region_void_ratio(sim, inset_d50: float) -> float:
 def void_ratio_profile(sim, shell_d50: float = 1.0, shells: int | None = None) -> np.ndarray:
     """Void ratio (1) of nested shells ``shell_d50``·d50 thick, from the walls inward: shell k lies
     between the boxes inset by k and k + 1 shell widths.  ``shells`` (default: as many as fit) fixes
-    the length; shells that do not fit are NaN.  Empty for a periodic cell."""
+    the length; shells that do not fit are NaN.  A periodic cell has no walls: ``shells`` NaNs (empty
+    without ``shells``), so a campaign that grids the boundary keeps one shape per case."""
     if not sim.walls.active:
-        return np.zeros(0)
+        return np.full(0 if shells is None else int(shells), np.nan)
     w = shell_d50 * sim.d50
     fit = int(np.floor(float(np.min(sim.box_lengths)) / (2.0 * w)))
     n = fit if shells is None else int(shells)

@@ -93,6 +93,17 @@ def test_a_simple_cubic_lattice_has_e_6_over_pi_minus_1_in_every_region_and_shel
     assert np.allclose(prof[:5], e, rtol=1e-9) and np.all(np.isnan(prof[5:]))
 
 
+def test_a_periodic_cell_has_a_profile_of_nans_of_the_asked_length():
+    """No walls, no shells: NaN of the fixed length (a campaign gridding periodic and walls combines its
+    cases into one array; the empty profile it had failed to broadcast there), empty without a length."""
+    from types import SimpleNamespace
+    from liqdem.porosity import void_ratio_profile
+    cell = SimpleNamespace(walls=SimpleNamespace(active=False))
+    prof = void_ratio_profile(cell, 1.0, 8)
+    assert prof.shape == (8,) and np.all(np.isnan(prof))
+    assert void_ratio_profile(cell, 1.0).shape == (0,)
+
+
 @pytest.mark.parametrize("n", [1, 2, 5, porosity.NODES])
 def test_the_gauss_legendre_rule_is_numpys_and_exact_to_degree_2n_minus_1(n):
     x, w = porosity.gauss_legendre(n)
