@@ -494,8 +494,9 @@ def signed_values_attached(argv: list[str], parser: argparse.ArgumentParser) -> 
                 takes_value.update(action.option_strings)
     out, i = [], 0
     while i < len(argv):
-        if argv[i] in takes_value and i + 1 < len(argv) and argv[i + 1].startswith("-") and knobs.reads_as_number(argv[i + 1]):
-            out.append(f"{argv[i]}={argv[i + 1]}")
+        value = argv[i + 1] if i + 1 < len(argv) else ""
+        if argv[i] in takes_value and value.startswith("-") and knobs.reads_as_number(value):
+            out.append(f"{argv[i]}={value}")
             i += 2
         else:
             out.append(argv[i])
