@@ -49,6 +49,21 @@ def test_one_changed_value_of_a_sample_is_refused_on_read_and_by_validate(small_
                      sample_file=bad)
 
 
+def test_a_sample_whose_digest_was_removed_is_refused(small_sample, tmp_path):
+    """Deleting the digest must not switch the damage check off: a sample that says it was written by a
+    schema that always writes one, but has none, is refused on read and by validate."""
+    c, src = small_sample
+    bad = tmp_path / "UC1.sample.nc"
+    shutil.copyfile(src, bad)
+    with netCDF4.Dataset(bad, "a") as nc:
+        nc.delncattr("content_digest")
+    problems = validate_file(bad)
+    assert len(problems) == 1 and "'content_digest' is missing" in problems[0]
+    with pytest.raises(api.RunRefused, match="cannot be used"):
+        api.run_case(presets.case("UC1", "ci", 1, n_particles=120, axial_strain_max=0.002), tmp_path,
+                     sample_file=bad)
+
+
 def test_a_changed_checkpoint_is_refused_for_resume(small_sample, tmp_path):
     from liqdem.protocols.history import CheckpointError, checkpoint_paths, read_checkpoint
     c, src = small_sample

@@ -489,7 +489,26 @@ def open_checked(path, kind: str | None = None):
             ds = raw.load()
     except Exception as exc:  # noqa: BLE001 - netCDF4/HDF5 raise many types (AttributeError for a bad checksum)
         return None, [_open_message(path, exc)]
-    return ds, validate_dataset(ds, kind)
+    return ds, validate_dataset(ds, kind) + _digest_missing(ds, kind)
+
+
+DIGEST_SINCE = (1, 3)
+"""Schema version from which every sample and checkpoint is written with ``content_digest``."""
+
+
+def _digest_missing(ds, kind: str | None) -> list[str]:
+    """A file that says it was written by schema 1.3.0 or later, of a kind that carries a digest, but has
+    none: its digest was removed, so the damage check it carries cannot run.  (Checked on files only: a
+    state built in memory gets its digest when it is written.)"""
+    kind = kind or ds.attrs.get("kind")
+    version = str(ds.attrs.get("schema_version", ""))
+    parts = version.split(".")
+    if kind not in DIGEST_KINDS or "content_digest" in ds.attrs or len(parts) != 3 \
+            or not all(p.isdigit() for p in parts) or tuple(int(p) for p in parts[:2]) < DIGEST_SINCE:
+        return []
+    return [f"Global attribute 'content_digest' is missing although the file says schema {version}, which "
+            f"writes it on every {kind}: it was removed after the file was written, so the file cannot be "
+            "checked for damage."]
 
 
 def validate_file(path, kind: str | None = None) -> list[str]:
