@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from liqdem.claims.responses import RESPONSES, classify, response_code, response_names, states
+from liqdem.claims.responses import (RESPONSES, classified_by_another, classify, response_attrs, response_code,
+                                     response_names, states)
 
 
 def _history(q_kpa, p_kpa, ea=None, protocol="monotonic"):
@@ -74,3 +75,18 @@ def test_the_stress_identity_is_a_verification_apart_from_the_paper_s_claims():
     from liqdem import claims
     assert claims.get("fn-tracks-p-over-Z").topic == "verification"
     assert "fn-tracks-p-over-Z" not in claims.ids("cross-check")
+
+
+def test_a_combined_file_says_which_classifier_made_its_responses():
+    codes = np.array([0, 1, -1], dtype=np.int8)
+    today = xr.Dataset({"response": ("case", codes, response_attrs())})
+    assert classified_by_another(today) is None
+    earlier = today.copy()
+    earlier["response"] = ("case", codes.astype(float),
+                           {"long_name": "type of the undrained monotonic response (liqdem.calibration.classify)"})
+    assert classified_by_another(earlier) == "liqdem.calibration.classify"
+    # a file of cyclic tests only has no response to speak of, whatever its attribute says
+    cyclic = earlier.copy()
+    cyclic["response"] = ("case", np.full(3, np.nan), earlier["response"].attrs)
+    assert classified_by_another(cyclic) is None
+    assert classified_by_another(xr.Dataset()) is None

@@ -126,3 +126,17 @@ def response_names(codes) -> list:
     """Names in :data:`RESPONSES` of float response codes, None for NaN or −1 (the file's _FillValue
     reads back as NaN in a float array)."""
     return [RESPONSES[int(c)] if np.isfinite(c) and c >= 0 else None for c in np.asarray(codes, float)]
+
+
+def classified_by_another(ds: xr.Dataset) -> str | None:
+    """The classifier a combined file's ``response`` names in its long_name when it is not
+    :func:`classify` (files combined before the classifiers were merged name
+    ``liqdem.calibration.classify``, whose threshold was a drop of 5 % of q or 2 kPa); None when the
+    file has no response (none stored, or none of a monotonic test) or names this one."""
+    if "response" not in ds or not (np.asarray(ds["response"].values, float) >= 0).any():
+        return None
+    long_name = str(ds["response"].attrs.get("long_name", ""))
+    if long_name == response_attrs()["long_name"]:
+        return None
+    start, end = long_name.find("("), long_name.rfind(")")
+    return long_name[start + 1:end] if 0 <= start < end else (long_name or "an unnamed classifier")
