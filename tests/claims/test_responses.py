@@ -90,3 +90,23 @@ def test_a_combined_file_says_which_classifier_made_its_responses():
     cyclic["response"] = ("case", np.full(3, np.nan), earlier["response"].attrs)
     assert classified_by_another(cyclic) is None
     assert classified_by_another(xr.Dataset()) is None
+
+
+def test_a_late_collapse_does_not_hide_an_early_quasi_steady_state():
+    # peak 80 kPa at 1 %, down to 40 kPa, up to 130 kPa at 14 %, a larger collapse to 20 kPa, up again:
+    # the late collapse follows a peak after LATE_STRAIN, so the state is the early drawdown
+    ea = np.linspace(0.0, 0.2, 400)
+    q = np.interp(ea, [0, 0.01, 0.08, 0.14, 0.17, 0.2], [0, 80, 40, 130, 20, 90])
+    p = np.interp(ea, [0, 0.01, 0.08, 0.14, 0.17, 0.2], [100, 80, 30, 75, 14, 55])
+    h = _history(q, p, ea)
+    st = states(h)
+    assert classify(h) == "qss_then_dilation"
+    assert ea[st.peak] <= 0.02 and 0.07 <= ea[st.quasi_steady] <= 0.09
+
+
+def test_a_dilating_sample_with_only_a_late_wobble_dilates():
+    # q rises throughout but for a 3 % dip after 15 %: no state before LATE_STRAIN
+    ea = np.linspace(0.0, 0.2, 400)
+    q = np.interp(ea, [0, 0.15, 0.16, 0.2], [0, 460, 446, 620])
+    p = np.interp(ea, [0, 0.02, 0.15, 0.16, 0.2], [100, 80, 310, 318, 420])
+    assert classify(_history(q, p, ea)) == "dilates"

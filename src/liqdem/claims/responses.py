@@ -6,7 +6,9 @@ book's studies (the response letters).  The criteria are those of :mod:`liqdem.c
 
 * :func:`states` – peak, quasi-steady state and p' minimum, located on the running mean of q over
   ``SMOOTH`` records: the peak is the maximum of smoothed q before its largest drawdown below the
-  running maximum; a quasi-steady state is the end of that drawdown when it exceeds the threshold
+  running maximum (the largest below a peak before ε_a = ``LATE_STRAIN``, when the largest of all
+  follows a later peak and that earlier one exceeds the threshold: a late collapse does not hide an
+  early state); a quasi-steady state is the end of that drawdown when it exceeds the threshold
   max(``NOISE_FACTOR``·σ_q, 2 % of the peak), σ_q the record-to-record noise of q, and q later
   rises again by as much;
 * :func:`liquefied` – p' falls to ≤ ``LIQUEFIED_P``·p'0 and q at that record to ≤ ``LIQUEFIED_Q``·q_peak;
@@ -64,11 +66,12 @@ def states(ds: xr.Dataset) -> States:
     sig = noise(q)
     run_max = np.maximum.accumulate(qs)
     draw = run_max - qs
-    iq = int(np.argmax(draw))
+    iq = _early_drawdown(qs, draw, ds["axial_strain"].values, sig) if "axial_strain" in ds else -1
+    iq = int(np.argmax(draw)) if iq < 0 else iq
     ipk = int(np.argmax(qs[:iq + 1])) if iq > 0 else int(np.argmax(qs))
     dd = float(draw[iq])
     rise = float(qs[iq:].max() - qs[iq]) if iq < qs.size else 0.0
-    thr = max(NOISE_FACTOR * sig, QSS_DROP * max(qs[ipk], 0.0))
+    thr = _threshold(sig, qs[ipk])
     qss = iq if (dd > thr and rise > thr and iq < qs.size - 1) else -1
     if qss < 0 and dd <= thr:
         ipk = int(np.argmax(qs))
@@ -76,6 +79,27 @@ def states(ds: xr.Dataset) -> States:
         ipk = -1          # q still rising at the end: no peak
     return States(peak=ipk, quasi_steady=qss, p_min=int(np.argmin(smooth(p))), drawdown=dd,
                   rise_after=rise, q_noise=sig, threshold=thr)
+
+
+def _threshold(q_noise: float, q_peak: float) -> float:
+    """Smallest drawdown (Pa) below a peak ``q_peak`` that is a state: max(NOISE_FACTOR·σ_q, QSS_DROP·peak)."""
+    return max(NOISE_FACTOR * q_noise, QSS_DROP * max(float(q_peak), 0.0))
+
+
+def _early_drawdown(qs: np.ndarray, draw: np.ndarray, axial_strain: np.ndarray, q_noise: float) -> int:
+    """Record of the largest drawdown below a peak reached before ε_a = LATE_STRAIN, when the largest
+    drawdown of all follows a later peak and this earlier one exceeds its threshold; else -1.
+
+    A sample that passes a quasi-steady state, dilates and then collapses late (a small specimen's
+    stick-slip) has its peak state in the early drawdown: the late collapse is not a peak state
+    (:data:`LATE_STRAIN`), and must not hide the early one."""
+    owner = np.maximum.accumulate(np.where(qs >= np.maximum.accumulate(qs), np.arange(qs.size), 0))
+    early = axial_strain[owner] <= LATE_STRAIN
+    i_all = int(np.argmax(draw))
+    if early[i_all] or not early.any():
+        return -1
+    j = int(np.argmax(np.where(early, draw, -np.inf)))
+    return j if draw[j] > _threshold(q_noise, qs[owner[j]]) else -1
 
 
 def liquefied(ds: xr.Dataset) -> dict:
