@@ -66,7 +66,7 @@ def states(ds: xr.Dataset) -> States:
     sig = noise(q)
     run_max = np.maximum.accumulate(qs)
     draw = run_max - qs
-    iq = _early_drawdown(qs, draw, ds["axial_strain"].values, sig) if "axial_strain" in ds else -1
+    iq = _early_drawdown(qs, run_max, draw, ds["axial_strain"].values, sig) if "axial_strain" in ds else -1
     iq = int(np.argmax(draw)) if iq < 0 else iq
     ipk = int(np.argmax(qs[:iq + 1])) if iq > 0 else int(np.argmax(qs))
     dd = float(draw[iq])
@@ -86,14 +86,15 @@ def _threshold(q_noise: float, q_peak: float) -> float:
     return max(NOISE_FACTOR * q_noise, QSS_DROP * max(float(q_peak), 0.0))
 
 
-def _early_drawdown(qs: np.ndarray, draw: np.ndarray, axial_strain: np.ndarray, q_noise: float) -> int:
+def _early_drawdown(qs: np.ndarray, run_max: np.ndarray, draw: np.ndarray, axial_strain: np.ndarray,
+                    q_noise: float) -> int:
     """Record of the largest drawdown below a peak reached before ε_a = LATE_STRAIN, when the largest
     drawdown of all follows a later peak and this earlier one exceeds its threshold; else -1.
 
     A sample that passes a quasi-steady state, dilates and then collapses late (a small specimen's
     stick-slip) has its peak state in the early drawdown: the late collapse is not a peak state
     (:data:`LATE_STRAIN`), and must not hide the early one."""
-    owner = np.maximum.accumulate(np.where(qs >= np.maximum.accumulate(qs), np.arange(qs.size), 0))
+    owner = np.maximum.accumulate(np.where(qs >= run_max, np.arange(qs.size), 0))
     early = axial_strain[owner] <= LATE_STRAIN
     i_all = int(np.argmax(draw))
     if early[i_all] or not early.any():
