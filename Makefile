@@ -147,7 +147,7 @@ MODEL_FORM := contact_radius overlap length
 COPIED_CAMPAIGNS := cyclic_rate cyclic_rate_default dt_convergence dt_convergence_uc3 calibrated_length \
   paper_size_phi0 paper_size_rest paper_size_steps paper_size_phi0_paper paper_size_radius_ri_rj \
   paper_size_contact_radius_r_star paper_size_screen_contact_radius_ri_rj paper_size_screen_radius_ri_rj \
-  paper_size_screen_contact_radius_r_star
+  paper_size_screen_contact_radius_r_star paper_size_stage3_contact_radius_ri_rj paper_size_stage3_contact_radius_r_star
 # the time-step factor of the committed files (liqdem.presets.STUDY_DT_FRACTION; the campaign specs pin it
 # in their overrides), so that make beyond reproduces them whatever the default
 STUDY_DT_FRACTION := 0.2

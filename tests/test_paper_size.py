@@ -68,6 +68,18 @@ def test_the_yield_rotation_of_the_readings_orders_as_their_caps_and_stiffnesses
     assert ps.yield_rotation("contact_radius", "r_star") == pytest.approx(4 * cr)   # R*² = R_iR_j / 4 for equal grains
 
 
+def test_stage_3_prunes_only_what_the_quick_scale_already_misses_the_way_the_size_makes_worse():
+    row = ps.candidates(_campaign({s: [PAPER[s]] for s in SAMPLES}, {s: [0.7] for s in SAMPLES},
+                                  {"UC1": [[D, D, D]], "UC2": [[Q, Q, D]], "UC3": [[Q, Q, Q]]}))[0]
+    assert set(ps.pruned(row)) == {"UC3"} and ps.pruned(row)["UC3"] == {"flows": 0, "seeds": 3}
+    assert ps.pruned({**row, "n_l": np.array([24.0, 27.0, -1.0])})["UC1-cyclic"]["median_n_l"] == 27.0
+    assert "UC1-cyclic" not in ps.pruned({**row, "n_l": np.array([9.0, 11.0, -1.0])})   # median 11: in 9 ± 2
+    assert "UC1-cyclic" in ps.pruned({**row, "n_l": np.array([12.0, 12.0, 14.0])})
+    one_flows = {**row, "responses": {**row["responses"], "UC3": [Q, F, Q]}}
+    assert ps.pruned(one_flows) == {}                    # one quick seed flows: UC3 runs at the paper's size
+    assert ps.pruned({**row, "responses": {"UC1": [D, D, D]}}) == {}   # not run at quick: not pruned
+
+
 def test_median_n_l_counts_a_seed_without_liquefaction_as_the_limit():
     row = {"n_l": np.array([8.0, -1.0, 10.0])}
     assert ps.median_n_l(row, 30) == 10.0

@@ -17,6 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from ..campaign import done_values, liquefied_n_l
+from ..claims.criteria import N_L_BAND
 from ..claims.responses import LETTER, PAPER_RESPONSE, response_names
 from ..paper import LIQUEFACTION_CYCLE, SAMPLES, TABLE1
 
@@ -159,6 +160,22 @@ def rank(rows: list[dict], definition: str, max_cycles: int = 30, offsets=None) 
     return sorted(out, key=lambda r: (not r["eligible"], -r["score"][0],
                                       r["n_l_gap"] if np.isfinite(r["n_l_gap"]) else inf,
                                       r["deviation"] if np.isfinite(r["deviation"]) else inf))
+
+
+def pruned(row: dict, max_cycles: int = 30) -> dict:
+    """The tests of a quick-scale row that addendum 4 of ``book/campaigns/paper_size.md`` does not run at
+    the paper's size, each with the numbers that prune it: ``UC3`` when no quick seed flows ({"flows",
+    "seeds"}), ``UC1-cyclic`` when the median N_L (a seed that does not liquefy counting as
+    ``max_cycles``) lies above the paper's cycle + :data:`~liqdem.claims.criteria.N_L_BAND`
+    ({"median_n_l", "n_l"}).  A test the row has not run at quick is never pruned."""
+    out = {}
+    uc3 = [x for x in row["responses"].get("UC3", []) if x is not None]
+    if uc3 and "flows" not in uc3:
+        out["UC3"] = {"flows": 0, "seeds": len(uc3)}
+    m = median_n_l(row, max_cycles)
+    if np.isfinite(m) and m > LIQUEFACTION_CYCLE + N_L_BAND:
+        out["UC1-cyclic"] = {"median_n_l": m, "n_l": [int(x) for x in np.asarray(row["n_l"], float) if np.isfinite(x)]}
+    return out
 
 
 def profile(ds, sample: str, **sel) -> tuple[np.ndarray, np.ndarray]:
