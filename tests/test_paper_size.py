@@ -174,3 +174,17 @@ def test_the_screen_s_cyclic_files_give_their_rows_n_l():
     got = ps.with_n_l(rows, [other, cyc])
     assert got[0]["n_l"] is None and list(got[1]["n_l"]) == [9.0, 11.0, -1.0]
     assert ps.median_n_l(got[1], 30) == 11.0                    # the seed that did not liquefy counts as 30
+
+
+def test_an_ensemble_file_is_a_row_the_rule_ranks_beside_the_campaign_rows():
+    ds = _robustness()
+    ds.attrs.update(config_lever_arm='["length"]', config_initial_solid_fraction="[0.45]")
+    row = ps.ensemble_row(ds)
+    assert (row["lever_arm"], row["rolling_radius"], row["phi0"], row["scale"]) == ("length", "ri_rj", 0.45, "paper")
+    assert row["responses"] == {"UC1": [D, D], "UC2": [Q, Q], "UC3": [F, F]}
+    assert row["n_l"].tolist() == [9.0, -1.0]                       # the second seed did not liquefy
+    assert row["e"]["UC3"]["global"].tolist() == [0.79, 0.79] and np.isnan(row["e"]["UC3"]["3d50"]).all()
+    assert ps.matches(row) == (6, 6)
+    far = ps.candidates(_campaign({s: [PAPER[s] + 0.02] for s in SAMPLES}, {s: [0.7] for s in SAMPLES},
+                                  {"UC1": [[D, D, D]], "UC2": [[Q, Q, Q]], "UC3": [[F, F, F]]}))[0]
+    assert [r["lever_arm"] for r in ps.rank([far, row], "G")] == ["length", "contact_radius"]   # eligible first

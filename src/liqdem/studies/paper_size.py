@@ -91,6 +91,31 @@ def candidates(ds, scale: str = "quick") -> list[dict]:
     return out
 
 
+def ensemble_row(ds) -> dict:
+    """A candidate row (scale ``paper``) of a compact ensemble file in the layout of ``robustness.nc``, such as
+    the default's paper-size ensemble: its configuration from the ``config_*`` attributes, the global e per
+    (sample, seed), the responses by today's classifier on the stored curves and N_L per seed (−1: did not
+    liquefy).  The interior values are NaN: such a file keeps only the history's own interior measure
+    (centres in the region), not the exact-volume insets of :data:`E_VARS`."""
+    from ..paper import ROLLING_LEVER_ARM, ROLLING_RADIUS
+    from .ensemble import sample_void_ratios
+    from .outcomes import n_l, responses
+
+    def config(key, default):
+        v = json.loads(ds.attrs.get(f"config_{key}", "null"))
+        return v[0] if isinstance(v, list) and len(v) == 1 else default
+    seeds = [int(x) for x in ds["seed"].values]
+    e = {}
+    for s, (have, values, _inner) in sample_void_ratios(ds).items():
+        by_seed = dict(zip((int(x) for x in have), values))
+        g = np.array([by_seed.get(k, math.nan) for k in seeds], float)
+        e[s] = {"global": g, **{k: np.full(len(seeds), math.nan) for k in E_VARS if k != "global"}}
+    arm, radius = config("lever_arm", ROLLING_LEVER_ARM), config("rolling_radius", ROLLING_RADIUS)
+    return {"lever_arm": arm, "rolling_radius": radius, "phi0": float(config("initial_solid_fraction", math.nan)),
+            "scale": "paper", "seeds": seeds, "theta_y": yield_rotation(arm, radius), "e": e,
+            "responses": responses(ds), "n_l": np.array([-1.0 if x is None else float(x) for x in n_l(ds)])}
+
+
 def seed_mean(values) -> float:
     v = np.asarray(values, float)
     return float(np.nanmean(v)) if np.isfinite(v).any() else math.nan
