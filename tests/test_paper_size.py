@@ -188,3 +188,14 @@ def test_an_ensemble_file_is_a_row_the_rule_ranks_beside_the_campaign_rows():
     far = ps.candidates(_campaign({s: [PAPER[s] + 0.02] for s in SAMPLES}, {s: [0.7] for s in SAMPLES},
                                   {"UC1": [[D, D, D]], "UC2": [[Q, Q, Q]], "UC3": [[F, F, F]]}))[0]
     assert [r["lever_arm"] for r in ps.rank([far, row], "G")] == ["length", "contact_radius"]   # eligible first
+
+
+def test_the_size_change_of_a_row_is_its_e_shift_and_how_its_responses_move():
+    quick = ps.candidates(_campaign({s: [PAPER[s] + 0.03] for s in SAMPLES}, {s: [0.7] for s in SAMPLES},
+                                    {"UC1": [[D, D, D]], "UC2": [[Q, Q, D]], "UC3": [[Q, Q, F]]}))[0]
+    paper = ps.candidates(_campaign({s: [PAPER[s]] for s in SAMPLES}, {s: [0.7] for s in SAMPLES},
+                                    {"UC1": [[D, D, D]], "UC2": [[D, Q, Q]], "UC3": [[Q, D, F]]}))[0]
+    assert ps.same_row(quick, paper)
+    got = ps.size_change([(quick, paper)])
+    assert got["e_shift"] == pytest.approx([0.03] * 3)
+    assert (got["less_loose"], got["same"], got["looser"]) == (2, 6, 1)    # UC2 s1, UC3 s2 less loose; UC2 s3 looser

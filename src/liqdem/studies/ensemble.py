@@ -362,6 +362,13 @@ def default_config() -> tuple[dict, dict]:
     return settings, {s: [cases[s].preparation.mu_prep] for s in MONOTONIC}
 
 
+def recorded_config(ds: xr.Dataset, key: str) -> list | None:
+    """The values of setting ``key`` a compact file's runs used (its ``config_<key>`` attribute), the
+    :data:`CONFIG_BEFORE` value for a file made before it recorded that setting, else None."""
+    name = f"config_{key}"
+    return json.loads(ds.attrs[name]) if name in ds.attrs else CONFIG_BEFORE.get(key)
+
+
 def default_mismatch(ds: xr.Dataset) -> str | None:
     """Why the runs of a compact file are not today's default configuration (boundary, rolling law,
     rearrangement, cloud and μ_prep of :func:`default_config`), or None if they are.  The time step is
@@ -371,7 +378,7 @@ def default_mismatch(ds: xr.Dataset) -> str | None:
     settings, mu = default_config()
     why = []
     for k, want in settings.items():
-        got = json.loads(ds.attrs[f"config_{k}"]) if f"config_{k}" in ds.attrs else CONFIG_BEFORE.get(k)
+        got = recorded_config(ds, k)
         if got is not None and got != want:
             why.append(f"{k} {got} (default {want})")
     got_mu = json.loads(ds.attrs["config_mu_prep"])

@@ -18,7 +18,7 @@ import numpy as np
 
 from ..campaign import done_values, liquefied_n_l
 from ..claims.criteria import N_L_BAND
-from ..claims.responses import LETTER, PAPER_RESPONSE, response_names
+from ..claims.responses import LETTER, PAPER_RESPONSE, RESPONSES, response_names
 from ..paper import LIQUEFACTION_CYCLE, SAMPLES, TABLE1
 
 PAPER_E = {"UC1": TABLE1.void_ratio_uc1, "UC2": TABLE1.void_ratio_uc2, "UC3": TABLE1.void_ratio_uc3}
@@ -98,11 +98,11 @@ def ensemble_row(ds) -> dict:
     liquefy).  The interior values are NaN: such a file keeps only the history's own interior measure
     (centres in the region), not the exact-volume insets of :data:`E_VARS`."""
     from ..paper import ROLLING_LEVER_ARM, ROLLING_RADIUS
-    from .ensemble import sample_void_ratios
+    from .ensemble import recorded_config, sample_void_ratios
     from .outcomes import n_l, responses
 
     def config(key, default):
-        v = json.loads(ds.attrs.get(f"config_{key}", "null"))
+        v = recorded_config(ds, key)
         return v[0] if isinstance(v, list) and len(v) == 1 else default
     seeds = [int(x) for x in ds["seed"].values]
     e = {}
@@ -201,6 +201,27 @@ def pruned(row: dict, max_cycles: int = 30) -> dict:
     if np.isfinite(m) and m > LIQUEFACTION_CYCLE + N_L_BAND:
         out["UC1-cyclic"] = {"median_n_l": m, "n_l": [int(x) for x in np.asarray(row["n_l"], float) if np.isfinite(x)]}
     return out
+
+
+def same_row(a: dict, b: dict) -> bool:
+    """Whether two candidate rows are one reading at one φ0 (at any scale)."""
+    return (a["lever_arm"], a["rolling_radius"], a["phi0"]) == (b["lever_arm"], b["rolling_radius"], b["phi0"])
+
+
+def size_change(pairs) -> dict:
+    """How a row changes from quick scale to the paper's size, over ``pairs`` of (quick row, paper-size
+    row): ``e_shift``, quick − paper-size seed-mean global e of every sample prepared at both sizes, and
+    the counts of (sample, seed) cases run at both whose response is ``less_loose``, ``same`` or
+    ``looser`` at the paper's size, in the order of :data:`~liqdem.claims.responses.RESPONSES`
+    (dilates < quasi-steady state < softens < flows)."""
+    shift, moves = [], []
+    for quick, paper in pairs:
+        eq, ep = e_in(quick, "G"), e_in(paper, "G")
+        shift += [eq[s] - ep[s] for s in SAMPLES if np.isfinite(ep.get(s, math.nan)) and np.isfinite(eq.get(s, math.nan))]
+        moves += [RESPONSES.index(b) - RESPONSES.index(a) for s in SAMPLES
+                  for a, b in zip(quick["responses"].get(s, []), paper["responses"].get(s, [])) if a and b]
+    return {"e_shift": shift, "less_loose": sum(m < 0 for m in moves), "same": sum(m == 0 for m in moves),
+            "looser": sum(m > 0 for m in moves)}
 
 
 def profile(ds, sample: str, **sel) -> tuple[np.ndarray, np.ndarray]:
