@@ -15,3 +15,5 @@ grid:
   seed: [1, 2, 3]
   scale: [quick]
   dt_fraction: [0.2, 0.3, 0.4]
+overrides:
+  stage_timing: steps      # these files were made with the step-counted preparation (protocol 2)

@@ -15,3 +15,5 @@ grid:
   seed: [1, 2, 3, 4, 5]
   scale: [ci, quick]
   dt_fraction: [0.3]
+overrides:
+  stage_timing: steps      # these files were made with the step-counted preparation (protocol 2)

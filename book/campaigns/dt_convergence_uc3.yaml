@@ -11,3 +11,5 @@ grid:
   seed: [6, 7, 8, 9, 10]
   scale: [quick]
   dt_fraction: [0.2, 0.3]
+overrides:
+  stage_timing: steps      # these files were made with the step-counted preparation (protocol 2)

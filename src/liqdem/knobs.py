@@ -158,6 +158,8 @@ KNOBS: tuple[Knob, ...] = (
     Knob("cyclic_inertial_number", _declared(CyclicConfig, "inertial_number"), flag="--cyclic-inertial-number",
          campaign="cyclic_inertial_number", tests=CYCLIC, supported=(1e-5, 0.1),
          why="the cap on the cyclic strain rate through I; below 1e-5 a cycle takes a hundred times the default's"),
+    Knob("stage_timing", _declared(PreparationConfig, "stage_timing"), flag="--stage-timing",
+         campaign="stage_timing", grid=True),
 )
 
 

@@ -127,7 +127,7 @@ def case(test_id: str, scale: str = "quick", seed: int = 1, *, p0: float | None 
          dt_fraction: float | None = None, rolling_radius: str = ROLLING_RADIUS,
          rearrangement: str | None = None, rest_speed_ratio: float | None = None,
          monotonic_inertial_number: float | None = None,
-         preparation_inertial_number: float | None = None) -> Case:
+         preparation_inertial_number: float | None = None, stage_timing: str | None = None) -> Case:
     """The configuration of one test with the user's overrides (SI units: p0 and q_amp in Pa).
 
     ``mu_prep_source`` picks the preparation: ``"calibrated"`` – the μ_prep of the calibration record
@@ -139,6 +139,7 @@ def case(test_id: str, scale: str = "quick", seed: int = 1, *, p0: float | None 
     ``cyclic_inertial_number`` replaces UC1-cyclic's cap on the inertial number (for the rate check);
     ``dt_fraction`` the time step's fraction of the stable step (for the time-step convergence check);
     ``rolling_radius`` the radius convention of the rolling stiffness (:data:`~liqdem.params.ROLLING_RADII`);
+    ``stage_timing`` how the preparation's step counts are read (physical time by default, or literal steps);
     ``rearrangement`` and ``rest_speed_ratio`` how the friction-free rearrangement ends
     (:class:`~liqdem.protocols.preparation.PreparationConfig`); ``monotonic_inertial_number`` the
     inertial number of a monotonic test's strain rate and ``preparation_inertial_number`` that of the
@@ -174,6 +175,8 @@ def case(test_id: str, scale: str = "quick", seed: int = 1, *, p0: float | None 
         prep = prep.replace(boundary=boundary)
     if rearrangement is not None:
         prep = prep.replace(rearrangement=rearrangement)
+    if stage_timing is not None:
+        prep = prep.replace(stage_timing=stage_timing)
     if rest_speed_ratio is not None:
         if prep.rearrangement != "rest":
             raise ParameterError("rest_speed_ratio applies to rearrangement='rest' only")

@@ -53,7 +53,8 @@ COORD_ATTRS = {"test": ("", "test id"), "seed": ("1", "seed of the random cloud"
                "initial_solid_fraction": ("1", "solid fraction of the initial cloud at full radii"),
                "rest_speed_ratio": ("1", "rest criterion of the rearrangement: rms speed over the boundary speed"),
                "monotonic_inertial_number": ("1", "inertial number of the monotonic tests' strain rate"),
-               "preparation_inertial_number": ("1", "inertial number of the preparation's compressions")}
+               "preparation_inertial_number": ("1", "inertial number of the preparation's compressions"),
+               "stage_timing": ("", "how the preparation's step counts are read (time: at the reference step)")}
 
 
 def done_values(r, test: str, var: str):

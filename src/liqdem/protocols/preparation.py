@@ -12,6 +12,8 @@ Stages (each a :class:`~liqdem.protocols.servo.StageResult`):
    particles (:func:`rms_speed`) at most ``rest_speed_ratio`` times the top boundary speed of the
    compression that follows (:func:`rest_speed`), checked every ``check_every`` steps, at most
    ``rearrange_max_steps``;
+   Every step count of the stages is read by ``stage_timing`` (:func:`stage_steps`): by default as the
+   count at the reference step fraction 0.2, so that a smaller step runs the same physical time;
 4. ``compression_low`` – μ = μ_prep (0.12 / 0.18 / 0.20 for UC1 / UC2 / UC3), isotropic servo to
    ``p_low`` (20 kPa), its rate limited by ``inertial_number`` (:func:`compression_rate`), until every normal stress is within ``stress_tol`` and the unbalanced-force
    ratio below ``ufr_tol``;
@@ -44,14 +46,28 @@ from .servo import StageResult, isotropic, run_until, stress_converged
 BOUNDARIES = ("periodic", "walls")
 """Boundary kinds of a specimen."""
 
+STAGE_TIMINGS = ("time", "steps")
+"""How the step counts of a preparation (``expansion_steps``, ``rearrange_steps``, ``check_every`` and the
+stage limits) are read: ``"time"`` – as counts at the reference step fraction
+:data:`REFERENCE_DT_FRACTION`, so that at another fraction f each stage runs round(n·f_ref/f) steps, the same
+physical time (the same number of critical steps 2/ω_max); ``"steps"`` – literally, whatever the step (the
+protocol up to version 2, whose preparations were not converged in the step: book, chapter *Beyond the paper*).
+At the reference fraction the two are the same steps, bit for bit."""
+
+REFERENCE_DT_FRACTION = 0.2
+"""The step fraction (``Integration.dt_fraction``) at which the preparation's step counts are stated, the
+default step's; see :data:`STAGE_TIMINGS`."""
+
 REARRANGEMENTS = ("steps", "rest")
 """How the friction-free rearrangement ends: after ``rearrange_steps`` steps, or when the grains are at
 rest (the rms speed criterion of :func:`rest_speed`)."""
 
-PROTOCOL_VERSION = 2
+PROTOCOL_VERSION = 3
 """Version of the preparation code, part of every sample's key (:func:`liqdem.api.prepare_case`), so a
-sample made by an earlier protocol is never reused: 2 – compressions at a stated inertial number, the
-walled cloud at the interior solid fraction (1 – servo_max_rate, the cloud mapped into the box)."""
+sample made by an earlier protocol is never reused: 3 – the stages' step counts read in physical time
+(``stage_timing``, :data:`STAGE_TIMINGS`; the same steps as 2 at the reference fraction); 2 – compressions at a
+stated inertial number, the walled cloud at the interior solid fraction (1 – servo_max_rate, the cloud mapped
+into the box)."""
 
 
 @dataclass(frozen=True)
@@ -88,6 +104,10 @@ class PreparationConfig(Declared):
     rearrange_max_steps: int = param(400_000, "steps", ge=1, integer=True,
                                      doc="Give up the rest criterion after this many steps (the sample is "
                                          "still written, flagged).")
+    stage_timing: str = param("time", choices=STAGE_TIMINGS,
+                              doc="How the step counts of the stages are read: 'time' as counts at the reference "
+                                  "step fraction 0.2, scaled to the same physical time at another step; "
+                                  "'steps' literally (the protocol before version 3).")
     servo_gain: float = param(5.0, "s-1", gt=0.0,
                               doc="Normalised servo gain: ε̇ = gain·(σ_target − σ)/σ_target.")
     inertial_number: float = param(1e-3, "1", gt=0.0, le=0.1,
@@ -151,6 +171,15 @@ def _cloud(cfg, material, integration, seed):
     return sim, cfg.shrink
 
 
+def stage_steps(cfg: PreparationConfig, integration: Integration, steps: int) -> int:
+    """The steps a stage stated as ``steps`` runs with ``integration``'s time step: ``steps`` itself with
+    ``stage_timing="steps"`` or a fixed step (``Integration.dt``), else round(steps·f_ref/f) with f the step's
+    fraction of the critical one and f_ref :data:`REFERENCE_DT_FRACTION`, at least 1: the same physical time."""
+    if cfg.stage_timing == "steps" or integration.dt is not None:
+        return int(steps)
+    return max(1, int(round(steps * REFERENCE_DT_FRACTION / integration.dt_fraction)))
+
+
 def compression_rate(cfg: PreparationConfig, target: float, sim: Simulation) -> float:
     """Largest strain rate (s-1) of a compression to ``target`` (Pa): ε̇ = I·√(σ_target/ρ)/d50, the
     inertial number ``cfg.inertial_number`` stated at the target stress, ρ the (scaled) particle
@@ -173,9 +202,12 @@ def rest_speed(cfg: PreparationConfig, sim: Simulation) -> float:
 
 def prepare(cfg: PreparationConfig, material: Material, integration: Integration, seed: int,
             progress=None) -> PreparedSample:
-    """Run all preparation stages; ``progress(stage_name, steps, measurements)`` is optional."""
+    """Run all preparation stages; ``progress(stage_name, steps, measurements)`` is optional.  Step counts
+    are read by ``cfg.stage_timing`` (:func:`stage_steps`)."""
     sim, shrink = _cloud(cfg, material, integration, seed)
     out = PreparedSample(sim)
+    n = (lambda steps: stage_steps(cfg, integration, steps))
+    check_every = n(cfg.check_every)
 
     def prog(name):
         return None if progress is None else (lambda k, m: progress(name, k, m))
@@ -186,19 +218,19 @@ def prepare(cfg: PreparationConfig, material: Material, integration: Integration
     for k in range(1, cfg.expansion_stages + 1):
         sim.set_radii(target if k == cfg.expansion_stages
                       else target * shrink ** (1.0 - k / cfg.expansion_stages))
-        sim.run(cfg.expansion_steps)
-    steps = cfg.expansion_stages * cfg.expansion_steps
+        sim.run(n(cfg.expansion_steps))
+    steps = cfg.expansion_stages * n(cfg.expansion_steps)
     m = sim.measure()
     out.stages.append(StageResult("expansion", steps, time.perf_counter() - t0, True, m.p, m.void_ratio,
                                   m.unbalanced_force_ratio))
     if cfg.rearrangement == "steps":
-        out.stages.append(run_until(sim, "rearrangement", lambda m: False, cfg.rearrange_steps,
-                                    cfg.check_every, prog("rearrangement")))
+        out.stages.append(run_until(sim, "rearrangement", lambda m: False, n(cfg.rearrange_steps),
+                                    check_every, prog("rearrangement")))
         out.stages[-1].converged = True
     else:
         v_rest = rest_speed(cfg, sim)
         out.stages.append(run_until(sim, "rearrangement", lambda m: rms_speed(sim) <= v_rest,
-                                    cfg.rearrange_max_steps, cfg.check_every, prog("rearrangement")))
+                                    n(cfg.rearrange_max_steps), check_every, prog("rearrangement")))
     for name, mu, target in (("compression_low", cfg.mu_prep, cfg.p_low),
                              ("compression_high", cfg.mu_final, cfg.p_high)):
         sim.material = sim.material.replace(friction=mu)
@@ -209,6 +241,6 @@ def prepare(cfg: PreparationConfig, material: Material, integration: Integration
             sim.control = isotropic(target, cfg.servo_gain, rate)
         out.stages.append(run_until(
             sim, name, lambda m, t=target: stress_converged(m, t, cfg.stress_tol, cfg.ufr_tol),
-            cfg.max_stage_steps, cfg.check_every, prog(name)))
+            n(cfg.max_stage_steps), check_every, prog(name)))
     sim.reset_strain_origin()
     return out
