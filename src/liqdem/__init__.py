@@ -8,13 +8,13 @@ yourself to override.  OpenMP threads wait passively (``OMP_WAIT_POLICY=PASSIVE`
 set): on a quiet 2-core machine this costs ~1 %, but when another process holds a core,
 spinning threads made a 2-thread run 2× slower than passive ones (measured at N = 13 528).
 
-Bits: numpy loads OpenBLAS, which picks its kernels by CPU, and a few of our measurements (the
-stress sums, the fractional coordinates of a new packing) are matrix products whose last bits
-follow those kernels.  On x86-64 CPUs with AVX2 and FMA we pin OpenBLAS to its ``Haswell``
-kernels before numpy is loaded (unless ``OPENBLAS_CORETYPE`` is set already, or numpy was
-imported first), so every such CPU, AVX-512 ones included, computes the same bits; what a file
+Bits: no result depends on the BLAS that numpy loads.  OpenBLAS picks its kernels by CPU and sums a
+matrix product in an order of its own, so the measurements' products (the stress sums, the fractional
+coordinates of a new packing) are compiled loops with a fixed order (:mod:`liqdem.kernels.sums`), and the
+transcendental functions of our paths are the C library's, element by element (:mod:`liqdem.packing`):
+the same bits on every x86-64 CPU with AVX2 and FMA, AVX-512 ones included, whichever OpenBLAS kernels
+are loaded and whether numpy or liqdem is imported first (``tests/test_machine_bits.py``).  What a file
 was computed with is in its ``compute_target`` attribute (:func:`liqdem.ncio.compute_target`).
-The DEM kernels themselves use no BLAS, so the pin costs no speed.
 """
 
 import hashlib as _hashlib
@@ -23,36 +23,6 @@ import sys as _sys
 from pathlib import Path as _Path
 
 __version__ = "0.1.0"
-
-BLAS_CORE = "Haswell"
-"""OpenBLAS kernels pinned on x86-64 CPUs with AVX2 and FMA (the package's fixed compute target)."""
-
-
-def _cpu_flags() -> set[str]:
-    try:
-        with open("/proc/cpuinfo") as f:
-            for line in f:
-                if line.startswith("flags"):
-                    return set(line.split(":", 1)[1].split())
-    except OSError:
-        pass
-    return set()
-
-
-def blas_pin_applies() -> bool:
-    """True on the CPUs the OpenBLAS pin is for: x86-64 with AVX2 and FMA."""
-    import platform
-    return platform.machine() in ("x86_64", "AMD64") and {"avx2", "fma"} <= _cpu_flags()
-
-
-def _pin_blas_kernels():
-    if "numpy" in _sys.modules or "OPENBLAS_CORETYPE" in _os.environ:
-        return
-    if blas_pin_applies():
-        _os.environ["OPENBLAS_CORETYPE"] = BLAS_CORE
-
-
-_pin_blas_kernels()
 
 
 def _set_numba_cache():

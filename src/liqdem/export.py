@@ -33,6 +33,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .kernels.sums import cell_inverse, rows_times_transpose
 from .params import ParameterError
 
 FORMATS = ("vtk", "xyz")
@@ -65,8 +66,8 @@ class State:
 
 def wrap_into_cell(x: np.ndarray, h: np.ndarray) -> np.ndarray:
     """Cartesian positions ``x`` (N, 3) moved by cell vectors of ``h`` into the cell (m)."""
-    s = x @ np.linalg.inv(h).T
-    return (s - np.floor(s)) @ h.T
+    s = rows_times_transpose(np.ascontiguousarray(x, dtype=np.float64), cell_inverse(h))
+    return rows_times_transpose(s - np.floor(s), h)
 
 
 def _sample_state(ds) -> State:
@@ -80,7 +81,7 @@ def _sample_state(ds) -> State:
     return State(label="", time=float(sim.time), cell=sim.h.copy(), position=x, radius=sim.radius.copy(),
                  info={"stage": str(attrs.get("stage", "")), "step": int(sim.step),
                        "axial_strain": float(strain[2]), "void_ratio": float(attrs.get("void_ratio", np.nan))},
-                 particle={"velocity": sim.v + x @ sim.vgrad.T, "fluctuating_velocity": sim.v.copy(),
+                 particle={"velocity": sim.v + rows_times_transpose(x, sim.vgrad), "fluctuating_velocity": sim.v.copy(),
                            "angular_velocity": sim.w.copy()},
                  i=c["i"].astype(np.int32), j=c["j"].astype(np.int32), fn=c["fn"],
                  fs=np.linalg.norm(c["ft"], axis=1), status=c["status"].astype(np.int8), branch=c["branch"])
@@ -180,7 +181,7 @@ _HEX = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [0, 0, 1], [1, 0, 1
 
 def cell_corners(h: np.ndarray) -> np.ndarray:
     """(8, 3) corners of the periodic cell ``h`` (m) in VTK hexahedron order."""
-    return _HEX @ h.T
+    return rows_times_transpose(_HEX, np.asarray(h, dtype=np.float64))
 
 
 def _write_vtu(path: Path, points, cells, point_data=None, cell_data=None) -> Path:

@@ -25,6 +25,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from .kernels.integrate import net_forces
+from .kernels.sums import outer_sum, rows_times_transpose, weighted_outer_sum
 
 
 @dataclass(frozen=True)
@@ -88,7 +89,7 @@ def contact_arrays(sim, status: bool = True):
     j = pl.col[pair]
     ds = sim.s[j] - sim.s[i]
     ds -= np.rint(ds)
-    d = ds @ sim.h.T
+    d = rows_times_transpose(ds, sim.h)
     c = {"pair": pair, "i": i, "j": j.astype(np.int32), "fn": sc.pfn[pair], "force_i": sc.pf[pair, :3],
          "ft": pl.hist[pair, :3], "mr": pl.hist[pair, 3:], "branch": d}
     if status:
@@ -130,7 +131,7 @@ def stress_tensor(sim, c=None) -> np.ndarray:
         sim.refresh_forces()
         return np.diag(wall_stresses(sim).mean(axis=1))
     c = contact_arrays(sim) if c is None else c
-    return -(c["force_i"].T @ c["branch"]) / sim.volume
+    return -outer_sum(c["force_i"], c["branch"]) / sim.volume
 
 
 INTERIOR_MARGIN_D50 = 2.0
@@ -151,7 +152,7 @@ def love_weber(sim, c=None) -> np.ndarray:
     """Love–Weber stress (3, 3), Pa, over all contacts including the ball–wall ones (diagonal part of
     those: F_n·l·n⊗n) divided by the box volume; equals the wall stress in static equilibrium."""
     c = contact_arrays(sim) if c is None else c
-    sig = -(c["force_i"].T @ c["branch"])
+    sig = -outer_sum(c["force_i"], c["branch"])
     sig[np.diag_indices(3)] += sim.walls.sums[19:22]
     return sig / sim.volume
 
@@ -177,14 +178,14 @@ def interior(sim, c=None, margin_d50: float = INTERIOR_MARGIN_D50) -> dict:
     delta = r[c["i"]] + r[c["j"]] - ell
     wi = (r[c["i"]] - 0.5 * delta) / ell
     weight = wi * inside[c["i"]] + (1.0 - wi) * inside[c["j"]]
-    sig = -((c["force_i"] * weight[:, None]).T @ c["branch"]) / volume
+    sig = -weighted_outer_sum(c["force_i"], c["branch"], weight) / volume
     vs = (4.0 / 3.0) * math.pi * float(np.sum(sim.radius_cubed[inside]))
     return {"p": float(np.trace(sig) / 3.0), "q": float(sig[2, 2] - 0.5 * (sig[0, 0] + sig[1, 1])),
             "void_ratio": volume / vs - 1.0 if vs > 0 else math.nan}
 
 
 def kinetic_stress(sim) -> np.ndarray:
-    return (sim.mass[:, None] * sim.v).T @ sim.v / sim.volume
+    return weighted_outer_sum(sim.v, sim.v, sim.mass) / sim.volume
 
 
 def kinetic_energy(sim) -> float:
@@ -202,7 +203,7 @@ def elastic_energy(sim) -> float:
     j = sim.pairs.col.astype(np.int64)
     ds = sim.s[j] - sim.s[i]
     ds -= np.rint(ds)
-    dist = np.linalg.norm(ds @ sim.h.T, axis=1)
+    dist = np.linalg.norm(rows_times_transpose(ds, sim.h), axis=1)
     ri, rj = sim.radius[i], sim.radius[j]
     delta = ri + rj - dist
     on = delta > 0

@@ -103,8 +103,9 @@ def compute_target() -> str:
     architecture, the CPU numba compiled the kernels for, OpenBLAS's kernel set and the C library
     (whose ``pow``/``log`` the masses and strains use), e.g.
     ``x86_64; numba znver3; OpenBLAS Haswell; glibc 2.36``.  Files whose targets agree in all but
-    the numba CPU carry the same bits (the kernels are compiled without fast-math, so the CPU's
-    vector width and FMA units do not change a result: checked between znver3 and znver5)."""
+    the numba CPU and the OpenBLAS kernel set carry the same bits (the kernels are compiled without
+    fast-math, so the CPU's vector width and FMA units do not change a result: checked between znver3 and
+    znver5; no stored result goes through BLAS: ``tests/test_machine_bits.py``)."""
     from numba.core.codegen import CPUCodegen  # noqa: F401 (initialises LLVM's native target)
     import llvmlite.binding as ll
     libc = " ".join(platform.libc_ver()).strip() or "libc unknown"

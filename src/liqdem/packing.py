@@ -144,7 +144,8 @@ def random_cloud(radii: np.ndarray, solid_fraction: float, seed: int, shrink: fl
 
 def spatial_order(positions: np.ndarray, cell: np.ndarray, cells_per_side: int = 16) -> np.ndarray:
     """A permutation sorting particles by a coarse cell index (memory locality for the kernels)."""
-    s = positions @ np.linalg.inv(cell).T
+    from .kernels.sums import cell_inverse, rows_times_transpose
+    s = rows_times_transpose(np.ascontiguousarray(positions, dtype=np.float64), cell_inverse(cell))
     s -= np.floor(s)
     c = np.minimum((s * cells_per_side).astype(np.int64), cells_per_side - 1)
     key = (c[:, 0] * cells_per_side + c[:, 1]) * cells_per_side + c[:, 2]

@@ -32,7 +32,8 @@ from .kernels.contact import BLOCK, NB, PK, pack_particles, pair_forces
 from .kernels.contact_law import pair_omega2
 from .kernels.control_law import STOP_KINDS
 from .kernels.integrate import PBLOCK
-from .kernels.mat3 import inv3
+from .kernels.mat3 import det3, inv3
+from .kernels.sums import cell_inverse, rows_times_transpose
 from .kernels.state import (I_RATIO, I_STEP, I_WHERE, T_DT, T_P, T_Q, T_TIME, Cell, Clock, ContactParams,
                             ControlParams, PairList, Particles, Scratch, StepParams, Walls, contact_params,
                             empty_pairs, new_clock, no_walls)
@@ -75,7 +76,7 @@ class Simulation:
             raise ParameterError("packing: positions and radii must be finite")
         if np.any(radius <= 0):
             raise ParameterError("packing: radius must be > 0 for every particle")
-        if h.shape != (3, 3) or not np.all(np.isfinite(h)) or np.linalg.det(h) <= 0:
+        if h.shape != (3, 3) or not np.all(np.isfinite(h)) or det3(h) <= 0:
             raise ParameterError("cell: the cell matrix must be 3×3, finite, with det(h) > 0 (not inverted)")
         _require("material", material, Material)
         _require("integration", integration, Integration)
@@ -112,9 +113,9 @@ class Simulation:
                      integration: Integration | None = None, control: CellControl | None = None):
         """Cartesian ``positions`` (N, 3) m, ``radii`` (N,) m, ``cell`` (3, 3) m (columns = cell vectors)."""
         cell = np.array(cell, dtype=np.float64)
-        if cell.shape != (3, 3) or not np.all(np.isfinite(cell)) or np.linalg.det(cell) <= 0:
+        if cell.shape != (3, 3) or not np.all(np.isfinite(cell)) or det3(cell) <= 0:
             raise ParameterError("cell: the cell matrix must be 3×3, finite, with det(h) > 0 (not inverted)")
-        s = np.asarray(positions, dtype=np.float64) @ np.linalg.inv(cell).T
+        s = rows_times_transpose(np.asarray(positions, dtype=np.float64), cell_inverse(cell))
         return cls(s, radii, cell, material or Material(), integration or Integration(), control)
 
     @classmethod
@@ -298,12 +299,12 @@ class Simulation:
         """Volume (m³) of the cell (periodic) or between the walls."""
         if self.walls.active:
             return float(np.prod(self.box_lengths))
-        return float(np.linalg.det(self.cell.h))
+        return float(det3(self.cell.h))
 
     @property
     def positions(self) -> np.ndarray:
         """Cartesian positions x = h·s (N, 3), m (a copy)."""
-        return self.s @ self.h.T
+        return rows_times_transpose(self.s, self.h)
 
     @property
     def strain(self) -> np.ndarray:

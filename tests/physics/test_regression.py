@@ -5,14 +5,13 @@ The reference (``tests/data/regression_reference.nc``, made by
 particle state of a 300-particle packing after 400 steps of mixed control (x stress servo,
 y isochoric, z strain rate) with friction and rolling resistance at a fixed time step.
 
-It is compared **exactly** on every x86-64 host where OpenBLAS runs the kernel set liqdem pins
-(``liqdem.BLAS_CORE``, on every CPU with AVX2 and FMA; the reference was made with it).  The
-kernels are compiled without fast-math, so the CPU's vector width and FMA units change no result;
-what did change results between an AVX-512 and an AVX2 host (up to 3e-16 m in position after 400
-steps) were numpy's AVX-512 loops of ``power``/``log`` (now out of our paths) and OpenBLAS's per-CPU
-kernels (now pinned; ``tests/test_machine_bits.py``).  Checked: the reference, made on a znver3 host, is
-matched bit for bit on znver3 and znver5 hosts.  Elsewhere (another architecture, another BLAS
-kernel set chosen by the user) the last bits may move and 400 steps amplify them, so there:
+It is compared **exactly** on every x86-64 host.  The kernels are compiled without fast-math, so the
+CPU's vector width and FMA units change no result, and nothing compared goes through numpy's AVX-512
+loops or through BLAS (the stress sum is a fixed-order loop, :mod:`liqdem.kernels.sums`; the reference was
+regenerated for it, which moved its stress by 1.6e-15 relative and nothing else): whichever OpenBLAS kernels
+are loaded (``tests/test_machine_bits.py``).  Checked: the reference, made on a znver5 host, is matched
+bit for bit there under the Sandybridge, Haswell and SkylakeX kernel sets.  On another architecture the last
+bits may move and 400 steps amplify them, so there:
 
 * contact set, and the sliding / rolling-at-limit flags: exact;
 * forces, moments and stress: within 1e-6 of the largest value of the variable;
@@ -29,8 +28,6 @@ import numpy as np
 import pytest
 import xarray as xr
 
-import liqdem
-from liqdem.ncio import blas_core
 
 DATA = Path(__file__).resolve().parents[1] / "data"
 sys.path.insert(0, str(DATA))
@@ -47,8 +44,8 @@ def reference():
 
 @pytest.fixture(scope="module")
 def same_cpu():
-    """True where everything must match exactly: an x86-64 host running the pinned OpenBLAS kernels."""
-    return platform.machine() == "x86_64" and blas_core() == liqdem.BLAS_CORE
+    """True where everything must match exactly: an x86-64 host, whichever BLAS it runs."""
+    return platform.machine() == "x86_64"
 
 
 def _tol(same_cpu, cross):

@@ -72,7 +72,7 @@ def _trace_errors(histories: Mapping[str, xr.Dataset], samples: Mapping[str, xr.
         fn = ds["contact_normal_force"].values
         d = ds["contact_branch"].values
         ell = np.linalg.norm(d, axis=1)
-        ftd = np.einsum("ij,ij->i", ds["contact_tangential_force"].values, d)
+        ftd = np.sum(ds["contact_tangential_force"].values * d, axis=1)
         p0 = float(ds.attrs.get("p0", 1e5))
         for n, r in enumerate(ds["snapshot_record"].values):
             a, b = off[n], off[n + 1]
