@@ -304,3 +304,43 @@ def test_the_default_rate_check_reuses_the_robustness_samples():
         assert c.cyclic.inertial_number == 5e-4 and ref.cyclic.inertial_number == 1e-3
         assert api.shared_sample_path(c, "s") == api.shared_sample_path(ref, "s")
         assert dataclasses.replace(c.cyclic, inertial_number=ref.cyclic.inertial_number) == ref.cyclic
+
+
+def test_a_second_campaign_on_the_same_folder_is_refused_at_once(tmp_path):
+    """Two campaigns on one output folder mixed their cases (issue 34, probe item 1): the folder is locked
+    for the whole run, so the second is refused before it runs or combines anything."""
+    from liqdem.api import RunRefused, output_lock
+    from liqdem.campaign.run import CAMPAIGN_LOCK
+    spec = tmp_path / "c.yaml"
+    spec.write_text("name: a\nout: out\ngrid:\n  test: [UC1]\n  seed: [1]\n  scale: [ci]\n"
+                    "overrides:\n  n_particles: 200\n  axial_strain_max: 0.004\n")
+    other = tmp_path / "d.yaml"
+    other.write_text(spec.read_text().replace("name: a", "name: b").replace("0.004", "0.003"))
+    (tmp_path / "out").mkdir()
+    with output_lock(tmp_path / "out" / CAMPAIGN_LOCK):          # the first campaign, still running
+        for s in (spec, other):
+            with pytest.raises(RunRefused, match="being written by another liqdem process"):
+                run_campaign(s, workers=1, quiet=True)
+            with pytest.raises(RunRefused):
+                run_campaign(s, workers=1, quiet=True, combine_only=True)
+    assert not list((tmp_path / "out" / "cases").iterdir())     # nothing ran
+
+
+def test_combine_leaves_out_loudly_a_case_of_another_configuration(tmp_path):
+    """A case file made by another spec's configuration (same key, another strain limit) is not combined
+    as this spec's result: it is marked missing, named in a warning and in the file's attributes."""
+    from liqdem.campaign.combine import CombineWarning
+    spec = tmp_path / "c.yaml"
+    spec.write_text("name: a\nout: out\ngrid:\n  test: [UC1]\n  seed: [1, 2]\n  scale: [ci]\n"
+                    "overrides:\n  n_particles: 200\n  axial_strain_max: 0.004\n")
+    assert run_campaign(spec, workers=1, quiet=True)["run"] == 2
+    other = tmp_path / "d.yaml"
+    other.write_text(spec.read_text().replace("name: a", "name: b").replace("0.004", "0.003"))
+    with pytest.warns(CombineWarning, match="2 case file.*another configuration"):
+        r = run_campaign(other, workers=1, quiet=True, combine_only=True)
+    ds = xr.load_dataset(r["dataset"])
+    assert np.all(ds["status"].values == 2) and np.all(np.isnan(ds["q_peak"].values))
+    assert len(json.loads(ds.attrs["cases_of_another_configuration"])) == 2
+    assert validate_file(r["dataset"]) == []
+    ok = xr.load_dataset(run_campaign(spec, workers=1, quiet=True, combine_only=True)["dataset"])
+    assert np.all(ok["status"].values == 0) and "cases_of_another_configuration" not in ok.attrs

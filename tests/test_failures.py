@@ -227,6 +227,9 @@ def test_a_sample_whose_preparation_did_not_converge_is_refused_unless_allowed(t
         stages[-1]["converged"] = False
         nc.setncattr("preparation_stages", json.dumps(stages))
         nc.setncattr("preparation_converged", np.int64(0))
+    from liqdem.schema import content_digest        # a genuine sample of such a preparation: its digest
+    with netCDF4.Dataset(sample, "a") as nc:         # covers these attributes (schema 1.4.0)
+        nc.setncattr("content_digest", content_digest(xr.load_dataset(sample)))
     assert main(["info", str(sample)]) == 0
     assert "did NOT converge" in capsys.readouterr().out
     args = ["run", "UC3", "--scale", "ci", "--out", str(d), "--axial-strain-max", "0.003", "--quiet"]

@@ -64,6 +64,38 @@ def test_a_sample_whose_digest_was_removed_is_refused(small_sample, tmp_path):
                      sample_file=bad)
 
 
+@pytest.mark.parametrize("attr, value", [("void_ratio", 0.123), ("preparation_converged", 0),
+                                         ("preparation_key", "{}"), ("test_id", "UC3")])
+def test_a_changed_attribute_that_a_later_step_reads_is_refused(small_sample, tmp_path, attr, value):
+    """An attribute outside the digest was trusted (issue 34, probe item 2): a sample whose void_ratio was
+    set to 0.123 validated, and a run wrote e0 = 0.123 under the same sample digest.  The digest covers
+    every attribute a later step reads."""
+    c, src = small_sample
+    bad = tmp_path / "UC1.sample.nc"
+    shutil.copyfile(src, bad)
+    with netCDF4.Dataset(bad, "a") as nc:
+        nc.setncattr(attr, value)
+    problems = validate_file(bad)
+    assert len(problems) == 1 and "differ from what was written" in problems[0]
+    with pytest.raises(api.RunRefused, match="cannot be used"):
+        api.run_case(presets.case("UC1", "ci", 1, n_particles=120, axial_strain_max=0.002), tmp_path,
+                     sample_file=bad)
+
+
+def test_a_sample_of_schema_1_3_keeps_its_digest_over_the_attributes_it_covered(small_sample, tmp_path):
+    """Files written before 1.4.0 stay valid: their digest is checked over the attributes it covered then."""
+    import xarray as xr
+    from liqdem.schema import DIGEST_ATTRS, content_digest
+    c, src = small_sample
+    old = tmp_path / "UC1.sample.nc"
+    shutil.copyfile(src, old)
+    ds = xr.load_dataset(old)
+    with netCDF4.Dataset(old, "a") as nc:
+        nc.setncattr("schema_version", "1.3.0")
+        nc.setncattr("content_digest", content_digest(ds, DIGEST_ATTRS))
+    assert validate_file(old) == []
+
+
 def test_a_changed_checkpoint_is_refused_for_resume(small_sample, tmp_path):
     from liqdem.protocols.history import CheckpointError, checkpoint_paths, read_checkpoint
     c, src = small_sample

@@ -364,14 +364,34 @@ def _check_snapshot_particles(ds) -> list[str]:
 
 DIGEST_ATTRS = ("config", "controller_state", "protocol_state", "recorder_columns", "run_config", "sample_key")
 """Attributes a state's digest covers beside every data variable: what a resume or a reuse acts on."""
+READ_LATER_ATTRS = ("test_id", "void_ratio", "preparation_converged", "preparation_key", "preparation_stages")
+"""The attributes of a sample that a later step reads (a run's e0 and refusal of an unconverged sample, the
+reuse of a sample by its key, the stages a history copies): covered by the digest too, from schema
+:data:`READ_LATER_SINCE` on, so a changed one is found as damage instead of being trusted."""
+READ_LATER_SINCE = (1, 4)
+
+
+def _version(attrs) -> tuple[int, int] | None:
+    parts = str(attrs.get("schema_version", "")).split(".")
+    if len(parts) != 3 or not all(p.isdigit() for p in parts):
+        return None
+    return int(parts[0]), int(parts[1])
+
+
+def digest_attrs(ds) -> tuple[str, ...]:
+    """The attributes the ``content_digest`` of ``ds`` covers: :data:`DIGEST_ATTRS`, and
+    :data:`READ_LATER_ATTRS` for a file of schema 1.4.0 or later (or a Dataset not yet written)."""
+    v = _version(ds.attrs)
+    return DIGEST_ATTRS + READ_LATER_ATTRS if v is None or v >= READ_LATER_SINCE else DIGEST_ATTRS
 DIGEST_KINDS = ("sample", "checkpoint")
 """File kinds that carry ``content_digest`` (the states a run continues from)."""
 
 
-def content_digest(ds, attrs=DIGEST_ATTRS) -> str:
+def content_digest(ds, attrs=None) -> str:
     """SHA-256 (first 20 hex digits) of a Dataset's state: every data variable (name, dtype, shape, bytes)
-    and the attributes ``attrs`` (as text, "" where absent).  Provenance attributes are left out, so the
+    and the attributes ``attrs`` (default :func:`digest_attrs`; as text, "" where absent).  Provenance attributes are left out, so the
     same state written twice has the same digest; one changed value anywhere in the data changes it."""
+    attrs = digest_attrs(ds) if attrs is None else attrs
     h = hashlib.sha256()
     for name in sorted(ds.data_vars):
         a = np.ascontiguousarray(ds[name].values)

@@ -110,6 +110,7 @@ def combine(spec: Spec, failed=frozenset(), missing=frozenset()):
     prep_only = bool(spec.overrides.get("prepare_only"))
     end = np.full(shape, "", dtype=object)
     response = np.full(shape, -1, dtype=np.int8)
+    foreign = []
     for pt in spec.cases():
         key = spec.key(pt)
         idx = tuple(coords[n].index(pt[n]) for n in dims)
@@ -135,6 +136,9 @@ def combine(spec: Spec, failed=frozenset(), missing=frozenset()):
             continue
         f = Path(spec.out) / "cases" / key / f"{pt['test']}.nc"
         ds, problems = open_checked(f, "history") if f.is_file() else (None, ["missing"])
+        if ds is not None and not problems and not same_config(ds, kw):
+            foreign.append(key)         # e.g. written by another spec on this folder: never this spec's result
+            ds = None
         if key in failed or key in missing or ds is None or problems:
             status[idx] = 1 if key in failed else 2
             continue
@@ -167,7 +171,28 @@ def combine(spec: Spec, failed=frozenset(), missing=frozenset()):
                       "campaign_spec": json.dumps({"name": spec.name, "grid": {k: list(v) for k, v in spec.grid.items()},
                                                    "overrides": spec.overrides}),
                       "note": "combined campaign file (schema kind campaign)", **provenance()})
+    if foreign:
+        out.attrs["cases_of_another_configuration"] = json.dumps(sorted(foreign))
+        import warnings
+        warnings.warn(f"campaign {spec.name}: {len(foreign)} case file(s) were made with another configuration than "
+                      f"the spec's and are left out (marked missing; rerun the campaign to redo them): "
+                      f"{', '.join(sorted(foreign)[:5])}{' ...' if len(foreign) > 5 else ''}", CombineWarning,
+                      stacklevel=2)
     return out
+
+
+class CombineWarning(UserWarning):
+    """A campaign's case file left out of the combined file: it holds another configuration than the spec's."""
+
+
+def same_config(ds: xr.Dataset, kw: dict) -> bool:
+    """True if the history ``ds`` was made with the case the campaign's ``kw`` resolve to (its ``config``
+    attribute, the resolved case of :func:`liqdem.presets.case`)."""
+    from ..presets import case
+    try:
+        return ds.attrs.get("config") == json.dumps(case(**kw).to_dict(), sort_keys=True)
+    except ParameterError:
+        return False
 
 
 def write_nc(ds, path: Path):

@@ -17,7 +17,7 @@ from contextlib import contextmanager
 from pathlib import Path
 
 from ..params import ParameterError
-from .combine import combine, write_nc
+from .combine import combine, same_config, write_nc
 from .spec import Spec, case_kwargs, load_spec, parse_selection, sample_file_of, selected
 
 def sample_done(sample_file: Path, kw: dict) -> bool:
@@ -38,7 +38,6 @@ def sample_done(sample_file: Path, kw: dict) -> bool:
 
 def is_done(case_dir: Path, kw: dict) -> bool:
     """True if ``case_dir/<test>.nc`` validates and was made with this configuration."""
-    from ..presets import case
     from ..schema import open_checked
     f = Path(case_dir) / f"{kw['test_id']}.nc"
     if not f.is_file():
@@ -46,10 +45,7 @@ def is_done(case_dir: Path, kw: dict) -> bool:
     ds, problems = open_checked(f, "history")
     if ds is None or problems:
         return False
-    try:
-        return ds.attrs.get("config") == json.dumps(case(**kw).to_dict(), sort_keys=True)
-    except ParameterError:
-        return False
+    return same_config(ds, kw)
 
 
 def prepare_one(kw: dict, sample_file: str):
@@ -182,6 +178,19 @@ def run_campaign(spec: Spec | str | os.PathLike, *, scheduler: str | None = None
         check_scheduler(scheduler)
     out = Path(spec.out)
     (out / "cases").mkdir(parents=True, exist_ok=True)
+    from ..api import output_lock
+    with output_lock(out / CAMPAIGN_LOCK):      # a second campaign on this folder is refused at once
+        return _run_locked(spec, out, scheduler=scheduler, workers=workers, quiet=quiet,
+                           combine_only=combine_only, only=only)
+
+
+CAMPAIGN_LOCK = "campaign"
+"""The name whose lock (``OUT/.campaign.lock``, :func:`liqdem.api.output_lock`) a campaign holds on its
+output folder while it runs or combines: two campaigns on one folder, of one spec or of two, would mix
+their cases and overwrite each other's failure lists."""
+
+
+def _run_locked(spec: Spec, out: Path, *, scheduler, workers, quiet, combine_only, only) -> dict:
     selection = only if isinstance(only, dict) else parse_selection(spec, only)
     points = {spec.key(pt): pt for pt in spec.cases()}
     prep_only = bool(spec.overrides.get("prepare_only"))
