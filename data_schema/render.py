@@ -90,7 +90,7 @@ def render(schema: dict) -> str:
         out += _table(
             ["name", "dims", "dtype", "units", "required", "long_name", "meaning"],
             [[_code(v["name"]), _dims(v["dims"]), v["dtype"], _units(v), _required(v),
-              v["long_name"], v["meaning"]]
+              v["long_name"], v["meaning"] + (f" Non-finite values allowed: {v['nonfinite']}." if v.get("nonfinite") else "")]
              for v in spec["variables"]])
         if spec.get("groups"):
             out += ["", "Optional groups:", ""]

@@ -439,6 +439,7 @@ def _add_export(sub):
 
 
 def _cmd_export(args):
+    check_output_dir(args.out)
     files = export(args.file, args.format, args.out, record=args.record)
     print(f"{args.file}: {len(files)} files -> {args.out}")
     for f in files:

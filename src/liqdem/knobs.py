@@ -25,7 +25,7 @@ from dataclasses import dataclass
 
 from .paper import TABLE1, TESTS
 from .params import Integration, RollingResistance
-from .paramspec import ParameterError, Spec, spec, specs
+from .paramspec import ParameterError, Spec, shown, spec, specs
 from .paramspec import check as check_spec
 from .protocols.preparation import PreparationConfig
 from .protocols.undrained import CyclicConfig, MonotonicConfig
@@ -288,9 +288,11 @@ def not_a_number(value, what: str = "a number") -> str:
     """Why a spec value is refused where a number is expected; a text that reads as a number is YAML 1.1's
     exponent without a decimal point (``1e9``), which PyYAML loads as a string."""
     if isinstance(value, str) and reads_as_number(value):
-        return (f"{value!r} is text, not {what}: YAML reads an exponent without a decimal point (1e9) as text; "
-                f"write it with one (1.0e9)")
-    return f"{value!r} is not {what}"
+        if "e" in value.lower() and not any(w in value.lower() for w in ("inf", "nan")):
+            return (f"{shown(value)} is text, not {what}: YAML reads an exponent without a decimal point (1e9) as "
+                    f"text; write it with one (1.0e9)")
+        return f"{shown(value)} is text (quoted), not {what}: write it without quotes"
+    return f"{shown(value)} is not {what}"
 
 
 def check_campaign(campaign_name: str, value, where: str):
@@ -299,7 +301,7 @@ def check_campaign(campaign_name: str, value, where: str):
     k = by_campaign_name()[campaign_name]
     if k.numeric and (isinstance(value, bool) or not isinstance(value, (int, float))):
         raise ParameterError(f"{where}: {not_a_number(value)}")
-    _check(k, k.user_spec, value, where)
+    value = _check(k, k.user_spec, value, where)          # −0.0 as 0.0: one case, one key
     if k.numeric and not k.declared.integer:
         return float(value)
     return value

@@ -117,22 +117,33 @@ def param(default=dataclasses.MISSING, unit: str | None = None, *, doc: str, fac
     return dataclasses.field(default=default, metadata={SPEC_KEY: s})
 
 
+def shown(value, limit: int = 80) -> str:
+    """``repr(value)`` for a message, at most ``limit`` characters: a nested or huge value (a YAML alias
+    bomb, a list of a million items) is abbreviated without being expanded (:mod:`reprlib`)."""
+    import reprlib
+    r = reprlib.Repr()
+    r.maxlevel, r.maxlist, r.maxtuple, r.maxdict, r.maxset = 3, 6, 6, 4, 4
+    r.maxstring = r.maxother = r.maxlong = limit
+    text = r.repr(value)
+    return text if len(text) <= limit else text[:limit - 3] + "..."
+
+
 def _check_number(s: Spec, value, label: str):
     if value is None or isinstance(value, (str, bytes, bool)):
-        raise ParameterError(f"{label} must be a number, got {value!r}")
+        raise ParameterError(f"{label} must be a number, got {shown(value)}")
     try:
         x = float(value)
     except (TypeError, ValueError):
-        raise ParameterError(f"{label} must be a number, got {value!r}") from None
+        raise ParameterError(f"{label} must be a number, got {shown(value)}") from None
     bad = not math.isfinite(x) or (s.integer and not x.is_integer())
     if s.lo is not None and (x < s.lo or (s.lo_open and x == s.lo)):
         bad = True
     if s.hi is not None and (x > s.hi or (s.hi_open and x == s.hi)):
         bad = True
     if bad and s.integer:
-        raise ParameterError(f"{label} = {value!r} must be {s._integer_text()}")
+        raise ParameterError(f"{label} = {shown(value)} must be {s._integer_text()}")
     if bad:
-        raise ParameterError(f"{label} = {value!r} is outside the allowed range {s.interval()}")
+        raise ParameterError(f"{label} = {shown(value)} is outside the allowed range {s.interval()}")
 
 
 def check(s: Spec, value, label: str):
@@ -145,16 +156,16 @@ def check(s: Spec, value, label: str):
         return value
     if s.sequence:
         if not isinstance(value, tuple):
-            raise ParameterError(f"{label} must be {s.allowed()}, got {value!r}")
+            raise ParameterError(f"{label} must be {s.allowed()}, got {shown(value)}")
         item = dataclasses.replace(s, sequence=False, optional=False)
         for i, v in enumerate(value):
             check(item, v, f"{label}[{i}]")
     elif s.choices is not None:
         if value not in s.choices:
-            raise ParameterError(f"{label} = {value!r} is not one of {', '.join(map(repr, s.choices))}")
+            raise ParameterError(f"{label} = {shown(value)} is not one of {', '.join(map(repr, s.choices))}")
     elif s.kind is not None:
         if not isinstance(value, s.kind):
-            raise ParameterError(f"{label} must be {s.allowed()}, got {value!r}")
+            raise ParameterError(f"{label} must be {s.allowed()}, got {shown(value)}")
     else:
         _check_number(s, value, label)
     return value

@@ -95,9 +95,24 @@ def _probe(directory: Path, what: str) -> None:
         raise ParameterError(f"{what}: the device of {directory} is full ({free // 1024} KiB free)")
 
 
+def _usable_path(path, option: str) -> Path:
+    """``path`` as a Path, refused (one line) if it holds a NUL character or if it or a folder above it is a
+    dangling symbolic link (creating it would fail later with 'File exists')."""
+    if "\x00" in str(path):
+        raise ParameterError(f"{option} {str(path)!r} contains a NUL character, which no file name may hold")
+    path = Path(path)
+    p = path.absolute()
+    while p != p.parent:
+        if p.is_symlink() and not p.exists():
+            raise ParameterError(f"{option} {path}: {p} is a symbolic link to {os.readlink(p)}, which does not "
+                                 "exist; remove the link or name another path")
+        p = p.parent
+    return path
+
+
 def check_output_dir(path, option: str = "--out") -> None:
     """``path`` is, or can be created as, a directory liqdem can write in (nothing is created)."""
-    path = Path(path)
+    path = _usable_path(path, option)
     if path.exists() and not path.is_dir():
         raise ParameterError(f"{option} {path} is a file; it must name a directory (the outputs go into it)")
     _probe(_existing_ancestor(path), f"{option} {path}")
@@ -105,7 +120,7 @@ def check_output_dir(path, option: str = "--out") -> None:
 
 def check_output_file(path, option: str = "--out") -> None:
     """``path`` can be written as a file (its directory exists or can be created; it is no directory)."""
-    path = Path(path)
+    path = _usable_path(path, option)
     if path.is_dir():
         raise ParameterError(f"{option} {path} is a directory; it must name the file to write")
     _probe(_existing_ancestor(path.parent), f"{option} {path}")

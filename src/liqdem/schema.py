@@ -275,7 +275,7 @@ def _check_variable(v: dict, var, required: bool, kind_dims: set) -> list[str]:
         out.append(f"Variable '{name}' has no 'units' attribute; expected {v['units']!r}.")
     elif units != v["units"]:
         out.append(f"Variable '{name}' has units {units!r}; expected {v['units']!r}.")
-    if required and var.dtype.kind == "f" and var.ndim > 0:
+    if required and var.dtype.kind == "f" and var.ndim > 0 and not v.get("nonfinite"):   # "nonfinite": when
         data = np.asarray(var.values)
         bad = ~np.isfinite(data)
         if bad.any():

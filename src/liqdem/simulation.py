@@ -443,7 +443,7 @@ class Simulation:
         raise NumericalInstability(
             f"step {int(info[I_STEP])}: runaway overlap between particles {i} and {j}: "
             f"δ/min(R_i,R_j) = {info[I_RATIO]:.3g} > overlap_limit {self._integration.overlap_limit} "
-            f"(dt = {self.dt:.3e} s; reduce Integration.dt_fraction or the loading rate)")
+            f"(dt = {self.dt:.3e} s; reduce the time step, --dt-fraction (Integration.dt_fraction), or the loading rate)")
 
     def _blowup_nonfinite(self):
         info = self.scratch.info

@@ -170,6 +170,10 @@ def run_campaign(spec: Spec | str | os.PathLike, *, scheduler: str | None = None
     """
     from ..preflight import check_output_dir, check_scheduler
     spec = spec if isinstance(spec, Spec) else load_spec(spec)
+    if not quiet:
+        import sys
+        print(f"campaign {spec.name}: {spec.n_cases} case{'s' if spec.n_cases != 1 else ''} "
+              f"({' x '.join(f'{len(v)} {n}' for n, v in spec.grid.items())}) -> {spec.out}", file=sys.stderr)
     if workers < 1:
         raise ParameterError(f"workers = {workers} must be >= 1")
     check_output_dir(spec.out, "campaign spec: out")

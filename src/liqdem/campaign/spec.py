@@ -33,6 +33,13 @@ from pathlib import Path
 
 from .. import knobs
 from ..params import ParameterError
+from ..paramspec import shown
+
+MAX_CASES = 10_000
+"""The most grid points a spec may make (each one a simulation of minutes to hours): a larger grid is
+refused before it is expanded, with the count."""
+MAX_SPEC_BYTES = 1 << 20
+"""The largest spec file read (1 MiB; the committed specs are under 2 KB)."""
 
 GRID_NAMES = knobs.grid_names()
 """The names a grid may hold (:mod:`liqdem.knobs`), in the order of a combined file's dimensions."""
@@ -53,6 +60,14 @@ class Spec:
     @property
     def samples_dir(self) -> Path:
         return self.samples if self.samples is not None else self.out / "samples"
+
+    @property
+    def n_cases(self) -> int:
+        """How many grid points the spec makes (without expanding them)."""
+        n = 1
+        for v in self.grid.values():
+            n *= len(v)
+        return n
 
     def cases(self) -> list[dict]:
         """Every grid point as a dict of all grid names (defaults filled in)."""
@@ -91,7 +106,7 @@ def parse_spec(d: dict, base: Path | str = ".") -> Spec:
         _err(", ".join(sorted(unknown)), "unknown field(s); allowed: name, out, grid, overrides, samples")
     name = d.get("name")
     if not isinstance(name, str) or not re.fullmatch(r"[A-Za-z0-9._-]+", name):
-        _err("name", f"{name!r} must be a non-empty string of letters, digits, '.', '_' or '-'")
+        _err("name", f"{shown(name)} must be a non-empty string of letters, digits, '.', '_' or '-'")
     if not isinstance(d.get("out"), str) or not d["out"]:
         _err("out", "must be a directory path (string)")
     out = Path(d["out"])
@@ -107,12 +122,18 @@ def parse_spec(d: dict, base: Path | str = ".") -> Spec:
     bad = set(grid_in) - set(GRID_NAMES)
     if bad:
         _err(f"grid.{sorted(bad)[0]}", f"unknown grid name; allowed: {', '.join(GRID_NAMES)}")
+    count = 1
+    for n in grid_in:
+        count *= len(grid_in[n]) if isinstance(grid_in[n], list) else 1
+    if count > MAX_CASES:
+        _err("grid", f"makes {count} cases ({' x '.join(str(len(v) if isinstance(v, list) else 1) for v in grid_in.values())}); "
+                     f"a spec may make at most {MAX_CASES}: split it into several campaigns")
     grid = {}
     for n in (n for n in GRID_NAMES if n in grid_in):
         vals = grid_in[n] if isinstance(grid_in[n], list) else [grid_in[n]]
         _ = vals or _err(f"grid.{n}", "is an empty list")
         vals = tuple(_check_value(f"grid.{n}", n, v) for v in vals)
-        _ = len(set(vals)) == len(vals) or _err(f"grid.{n}", f"has repeated values {list(vals)}")
+        _ = len(set(vals)) == len(vals) or _err(f"grid.{n}", f"has repeated values {shown(list(vals))}")
         grid[n] = vals
     if "q_amp_kpa" in grid and any(t != "UC1-cyclic" for t in grid.get("test", (GRID_DEFAULTS["test"],))):
         _err("grid.q_amp_kpa", "applies to UC1-cyclic only; set grid.test to [UC1-cyclic]")
@@ -125,7 +146,7 @@ def parse_spec(d: dict, base: Path | str = ".") -> Spec:
             _err(f"overrides.{k}", "is also in the grid; give it in one place")
         if k == "prepare_only":
             if not isinstance(v, bool):
-                _err("overrides.prepare_only", f"{v!r} must be true or false")
+                _err("overrides.prepare_only", f"{shown(v)} must be true or false")
         else:
             _check_value(f"overrides.{k}", k, v)    # kept as written: the case's configuration is the user's
     return Spec(name=name, out=out, grid=grid, overrides=dict(ov), samples=samples)
@@ -134,6 +155,9 @@ def parse_spec(d: dict, base: Path | str = ".") -> Spec:
 def load_spec(path) -> Spec:
     """Read a YAML (``.yaml``/``.yml``) or TOML (``.toml``) spec file."""
     path = Path(path)
+    if path.is_file() and path.stat().st_size > MAX_SPEC_BYTES:
+        raise ParameterError(f"campaign spec {path}: is {path.stat().st_size} bytes; a spec is at most "
+                             f"{MAX_SPEC_BYTES} bytes")
     raw = path.read_bytes()
     try:
         text = raw.decode("utf-8")
@@ -145,11 +169,45 @@ def load_spec(path) -> Spec:
             import tomllib
             d = tomllib.loads(text)
         else:
-            import yaml
-            d = yaml.safe_load(text)
+            d = _load_yaml(text)
     except Exception as exc:  # noqa: BLE001 - a syntax error in the user's file
-        raise ParameterError(f"campaign spec {path}: cannot be parsed: {exc}") from None
+        raise ParameterError(f"campaign spec {path}: cannot be parsed: {str(exc)[:400]}") from None
     return parse_spec(d, base=path.parent)
+
+
+class SpecYAMLError(ValueError):
+    """A YAML construct a campaign spec may not use (an alias, a repeated key)."""
+
+
+def _load_yaml(text: str):
+    """The spec's mapping by PyYAML's safe loader, refusing two things it accepts: anchors and aliases
+    (``&a`` / ``*a``: a few hundred bytes of nested aliases expand to billions of values) and a key given
+    twice in one mapping (PyYAML keeps the last one silently: ``test: [UC1]`` then ``test: [UC3]`` ran UC3)."""
+    import yaml
+
+    class Loader(yaml.SafeLoader):
+        def compose_node(self, parent, index):
+            if self.check_event(yaml.AliasEvent):
+                ev = self.peek_event()
+                raise SpecYAMLError(f"line {ev.start_mark.line + 1}: the alias *{ev.anchor} is not allowed in a "
+                                    "campaign spec (write the values out)")
+            ev = self.peek_event()
+            if getattr(ev, "anchor", None):
+                raise SpecYAMLError(f"line {ev.start_mark.line + 1}: the anchor &{ev.anchor} is not allowed in a "
+                                    "campaign spec (write the values out)")
+            return super().compose_node(parent, index)
+
+        def construct_mapping(self, node, deep=False):
+            seen = set()
+            for k, _ in node.value:
+                key = self.construct_object(k, deep=True)
+                if key in seen:
+                    raise SpecYAMLError(f"line {k.start_mark.line + 1}: the key {shown(key)} is given twice in one "
+                                        "mapping (which one was meant?)")
+                seen.add(key)
+            return super().construct_mapping(node, deep)
+
+    return yaml.load(text, Loader=Loader)
 
 
 def parse_selection(spec: Spec, items) -> dict:
@@ -164,13 +222,13 @@ def parse_selection(spec: Spec, items) -> dict:
         if not eq or not text.strip():
             _err_only(item, "must be NAME=VALUE[,VALUE...]")
         if name not in spec.grid:
-            _err_only(item, f"{name!r} is not a grid name of this spec (grid: {', '.join(spec.grid)})")
+            _err_only(item, f"{shown(name)} is not a grid name of this spec (grid: {', '.join(spec.grid)})")
         allowed = spec.grid[name]
         vals = []
         for v in (x.strip() for x in text.split(",")):
             match = [a for a in allowed if str(a) == v or (not isinstance(a, str) and _same_number(a, v))]
             if not match:
-                _err_only(item, f"{v!r} is not one of the spec's {name} values {', '.join(map(str, allowed))}")
+                _err_only(item, f"{shown(v)} is not one of the spec's {name} values {', '.join(map(str, allowed))}")
             vals.append(match[0])
         out[name] = tuple(dict.fromkeys(out.get(name, ()) + tuple(vals)))
     return out
