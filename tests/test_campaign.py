@@ -54,6 +54,14 @@ def test_campaign_runs_fails_one_resumes_and_combines(tmp_path, capsys):
     assert np.all(ok["n_particles"].values == 200)
     bad = ds.sel(boundary="periodic")
     assert np.all(bad["status"].values == 1) and np.all(np.isnan(bad["q_peak"].values))
+    # a failed case keeps why it failed; a done one its smallest p' and where it occurred
+    assert all(str(x).startswith("failed: ParameterError") and "wall_friction" in str(x)
+               for x in bad["end_reason"].values.ravel())
+    for s in (1, 2):
+        h = xr.load_dataset(tmp_path / "out" / "cases" / f"test=UC1__seed={s}__scale=ci__boundary=walls" / "UC1.nc")
+        i = int(np.argmin(h["p"].values))
+        assert float(ok["p_min"].sel(seed=s)) == float(h["p"].values[i])
+        assert float(ok["axial_strain_at_p_min"].sel(seed=s)) == float(h["axial_strain"].values[i])
     assert ds["q_peak"].attrs["units"] == "Pa" and ds["void_ratio_before_shear"].attrs["units"] == "1"
     assert validate_file(r["dataset"]) == [] and ds.attrs["kind"] == "campaign"
     # re-run: the finished cases are skipped, the failed ones fail again, nothing else runs

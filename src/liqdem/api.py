@@ -383,6 +383,9 @@ def summary(ds: xr.Dataset) -> dict:
     ipk = int(np.argmax(q))
     after = q[ipk:]
     out["q_min_after_peak"] = float(after.min())
+    imin = int(np.argmin(p))
+    out["p_min"] = float(p[imin])
+    out["axial_strain_at_p_min"] = float(ds["axial_strain"].values[imin])
     if ds.attrs.get("protocol") == "cyclic":
         out["initial_liquefaction_cycle"] = int(ds.attrs["initial_liquefaction_cycle"])
         out["cycles"] = int(ds["cycle"].values.max())

@@ -78,7 +78,8 @@ the same in TOML (campaign.toml):
 
 PREPARATION_KNOBS = ("scale", "seed", "n_particles", "mu_prep", "mu_prep_source", "initial_solid_fraction",
                      "boundary", "wall_friction", "rearrangement", "rest_speed_ratio", "p0", "lever_arm",
-                     "rolling_radius", "dt_fraction", "preparation_inertial_number", "stage_timing")
+                     "rolling_radius", "dt_fraction", "preparation_inertial_number", "stage_timing",
+                     "rolling_limit_scale")
 """The knobs (liqdem.knobs) of ``liqdem prepare`` and ``liqdem run``."""
 TEST_KNOBS = ("q_amp", "max_cycles", "cyclic_inertial_number", "axial_strain_max", "monotonic_inertial_number")
 """The knobs of the test itself, ``liqdem run`` only."""
@@ -106,6 +107,8 @@ def _common(p):
         "rearrangement": (default(PreparationConfig, "rearrangement"), ""),
         "rest_speed_ratio": (f"{default(PreparationConfig, 'rest_speed_ratio'):g}", ""),
         "preparation_inertial_number": (f"{default(PreparationConfig, 'inertial_number'):g}", ""),
+        "rolling_limit_scale": ("1, the reading as it is; another value needs --mu-prep or --mu-prep-source paper",
+                                ""),
         "stage_timing": (f"{default(PreparationConfig, 'stage_timing')}: a smaller --dt-fraction runs each stage "
                          "for the same physical time", ""),
         "dt_fraction": (f"{default(Integration, 'dt_fraction'):g}, the step of the committed campaign files of "

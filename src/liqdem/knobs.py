@@ -160,6 +160,10 @@ KNOBS: tuple[Knob, ...] = (
          why="the cap on the cyclic strain rate through I; below 1e-5 a cycle takes a hundred times the default's"),
     Knob("stage_timing", _declared(PreparationConfig, "stage_timing"), flag="--stage-timing",
          campaign="stage_timing", grid=True),
+    Knob("rolling_limit_scale", _declared(RollingResistance, "limit_scale"), flag="--rolling-limit-scale",
+         campaign="rolling_limit_scale", grid=True, supported=(0.05, 5.0),
+         why="the readings the paper leaves open span s of about 0.2 (length) to 1 (contact_radius) in the yield "
+             "rotation θ_y; below 0.05 the rolling limit is near zero (free rolling), above 5 near locked"),
 )
 
 

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 from .kernels.contact_law import (LEVER_ARM_READINGS, LEVER_ARMS, ROLLING_RADII,  # noqa: F401 (the named modes live there)
                                   ROLLING_RADIUS_READINGS)
 from .paper import ROLLING_LEVER_ARM, ROLLING_RADIUS, TABLE1
-from .paramspec import Declared, ParameterError, Spec, check, param
+from .paramspec import Declared, ParameterError, Spec, check, config_dict, param
 
 
 def check_range(owner: str, name: str, value, lo=None, hi=None, lo_open=False, hi_open=False):
@@ -37,7 +37,7 @@ def check_choice(owner: str, name: str, value, choices):
 class RollingResistance(Declared):
     """Elastic–perfectly-plastic rolling spring (``book/model.md``).
 
-    M_r ← M_r − k_r·ω_r·Δt with k_r = J_n·k_s·R_r², capped at |M_r| ≤ L_r·F_n.
+    M_r ← M_r − k_r·ω_r·Δt with k_r = J_n·k_s·R_r², capped at |M_r| ≤ s·L_r·F_n.
     """
 
     stiffness_coefficient: float = param(TABLE1.rolling_stiffness_coefficient, "1", ge=0.0,
@@ -50,6 +50,10 @@ class RollingResistance(Declared):
                                  doc="L_r, required with lever_arm='length' and only then (μ_r is then "
                                      "ignored and must stay at its value).")
     radius: str = param(ROLLING_RADIUS, choices=ROLLING_RADII, doc="Radius convention R_r of k_r (ROLLING_RADII).")
+    limit_scale: float = param(1.0, "1", gt=0.0, le=10.0, unrecorded_default=True,
+                               doc="s, factor on the rolling limit of the reading: M_max = s·L_r·F_n, so the yield "
+                                   "rotation θ_y = M_max/k_r scales with s and k_r does not change (1: the "
+                                   "reading as it is; the continuous unknown of the paper-size study).")
 
     def __post_init__(self):
         super().__post_init__()
@@ -105,8 +109,8 @@ class Integration(Declared):
 
 
 def to_dict(obj) -> dict:
-    """Plain-dict form of a parameter dataclass (for JSON attributes)."""
-    return dataclasses.asdict(obj)
+    """Plain-dict form of a parameter dataclass (for JSON attributes; :func:`liqdem.paramspec.config_dict`)."""
+    return config_dict(obj)
 
 
 def material_from_dict(d: dict) -> Material:

@@ -19,6 +19,7 @@ and what is allowed, e.g. ``Material.friction = -0.1 is outside the allowed rang
 
 from __future__ import annotations
 
+import copy
 import dataclasses
 import math
 from dataclasses import dataclass
@@ -106,15 +107,42 @@ def spec(unit: str | None = None, doc: str = "", *, gt=None, ge=None, lt=None, l
                 sequence=sequence)
 
 
-def param(default=dataclasses.MISSING, unit: str | None = None, *, doc: str, factory=dataclasses.MISSING, **rules):
+UNRECORDED_DEFAULT = "liqdem_unrecorded_default"
+"""Field metadata key: the field is left out of :func:`config_dict` while it holds its default."""
+
+
+def param(default=dataclasses.MISSING, unit: str | None = None, *, doc: str, factory=dataclasses.MISSING,
+          unrecorded_default: bool = False, **rules):
     """A dataclass field with its :class:`Spec`; ``rules`` are those of :func:`spec`.
 
     ``factory`` (a callable) replaces ``default`` for values that must not be shared.
+    ``unrecorded_default``: a knob added after files were written whose default reproduces the model
+    without it, bit for bit; :func:`config_dict` leaves it out at its default, so the configurations,
+    sample keys and case files written before it existed stay those of the same configuration.
     """
     s = spec(unit, doc, **rules)
+    meta = {SPEC_KEY: s, **({UNRECORDED_DEFAULT: True} if unrecorded_default else {})}
     if factory is not dataclasses.MISSING:
-        return dataclasses.field(default_factory=factory, metadata={SPEC_KEY: s})
-    return dataclasses.field(default=default, metadata={SPEC_KEY: s})
+        return dataclasses.field(default_factory=factory, metadata=meta)
+    return dataclasses.field(default=default, metadata=meta)
+
+
+def config_dict(obj):
+    """``dataclasses.asdict(obj)`` without the fields declared ``unrecorded_default`` that hold their default
+    (nested dataclasses alike): the form of a configuration stored in files and hashed into keys."""
+    if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
+        out = {}
+        for f in dataclasses.fields(obj):
+            v = getattr(obj, f.name)
+            if f.metadata.get(UNRECORDED_DEFAULT) and v == f.default:
+                continue
+            out[f.name] = config_dict(v)
+        return out
+    if isinstance(obj, (list, tuple)):
+        return type(obj)(config_dict(v) for v in obj)
+    if isinstance(obj, dict):
+        return {k: config_dict(v) for k, v in obj.items()}
+    return copy.deepcopy(obj)
 
 
 def shown(value, limit: int = 80) -> str:

@@ -16,7 +16,7 @@ from .knobs import MU_PREP_SOURCES, SCALES  # noqa: F401 (the choices of two kno
 from .paper import (ROLLING_LENGTH, ROLLING_LEVER_ARM, ROLLING_RADIUS, SAMPLES, TABLE1, TESTS,  # noqa: F401
                     Table1)
 from .params import LEVER_ARMS, Integration, Material, ParameterError, RollingResistance  # noqa: F401
-from .paramspec import default
+from .paramspec import config_dict, default
 from .protocols.preparation import PreparationConfig
 from .protocols.undrained import CyclicConfig, MonotonicConfig
 
@@ -82,11 +82,12 @@ def sample_of(test_id: str) -> str:
 
 
 def material(lever_arm: str = ROLLING_LEVER_ARM, rolling_coefficient: float | None = None,
-             rolling_radius: str = ROLLING_RADIUS) -> Material:
-    """Table 1's material with the rolling limit read as ``lever_arm`` (μ_r replaced if given) and the
-    rolling stiffness k_r = J_n·k_s·R_r² with the radius convention ``rolling_radius``."""
+             rolling_radius: str = ROLLING_RADIUS, rolling_limit_scale: float = 1.0) -> Material:
+    """Table 1's material with the rolling limit read as ``lever_arm`` (μ_r replaced if given) and scaled by
+    ``rolling_limit_scale`` (s), and the rolling stiffness k_r = J_n·k_s·R_r² with the radius convention
+    ``rolling_radius``."""
     rr = RollingResistance(lever_arm=lever_arm, length=ROLLING_LENGTH if lever_arm == "length" else None,
-                           radius=rolling_radius)
+                           radius=rolling_radius, limit_scale=rolling_limit_scale)
     if rolling_coefficient is not None:
         rr = rr.replace(coefficient=rolling_coefficient)
     return Material(rolling=rr)
@@ -115,7 +116,7 @@ class Case:
         return "cyclic" if self.cyclic is not None else "monotonic"
 
     def to_dict(self) -> dict:
-        return dataclasses.asdict(self)
+        return config_dict(self)
 
 
 def case(test_id: str, scale: str = "quick", seed: int = 1, *, p0: float | None = None,
@@ -127,7 +128,8 @@ def case(test_id: str, scale: str = "quick", seed: int = 1, *, p0: float | None 
          dt_fraction: float | None = None, rolling_radius: str = ROLLING_RADIUS,
          rearrangement: str | None = None, rest_speed_ratio: float | None = None,
          monotonic_inertial_number: float | None = None,
-         preparation_inertial_number: float | None = None, stage_timing: str | None = None) -> Case:
+         preparation_inertial_number: float | None = None, stage_timing: str | None = None,
+         rolling_limit_scale: float | None = None) -> Case:
     """The configuration of one test with the user's overrides (SI units: p0 and q_amp in Pa).
 
     ``mu_prep_source`` picks the preparation: ``"calibrated"`` – the μ_prep of the calibration record
@@ -139,6 +141,7 @@ def case(test_id: str, scale: str = "quick", seed: int = 1, *, p0: float | None 
     ``cyclic_inertial_number`` replaces UC1-cyclic's cap on the inertial number (for the rate check);
     ``dt_fraction`` the time step's fraction of the stable step (for the time-step convergence check);
     ``rolling_radius`` the radius convention of the rolling stiffness (:data:`~liqdem.params.ROLLING_RADII`);
+    ``rolling_limit_scale`` the factor s on the rolling limit of the reading (M_max = s·L_r·F_n);
     ``stage_timing`` how the preparation's step counts are read (physical time by default, or literal steps);
     ``rearrangement`` and ``rest_speed_ratio`` how the friction-free rearrangement ends
     (:class:`~liqdem.protocols.preparation.PreparationConfig`); ``monotonic_inertial_number`` the
@@ -154,6 +157,10 @@ def case(test_id: str, scale: str = "quick", seed: int = 1, *, p0: float | None 
     sid = sample_of(test_id)
     prep = PreparationConfig(n_particles=n_particles or SCALES[scale], mu_prep=MU_PREP[sid], servo_gain=50.0)
     if mu_prep_source == "calibrated":
+        if rolling_limit_scale not in (None, 1.0) and mu_prep is None:
+            raise ParameterError(f"no calibrated mu_prep for rolling_limit_scale={rolling_limit_scale!r} (the "
+                                 "calibration records are for the reading as it is, 1); pass mu_prep=... or "
+                                 "mu_prep_source='paper'")
         if rolling_radius != ROLLING_RADIUS and mu_prep is None:
             raise ParameterError(f"no calibrated mu_prep for rolling_radius={rolling_radius!r} (the calibration "
                                  f"records are for {ROLLING_RADIUS!r}); pass mu_prep=... or mu_prep_source='paper'")
@@ -210,4 +217,6 @@ def case(test_id: str, scale: str = "quick", seed: int = 1, *, p0: float | None 
     if test_id == "UC1-cyclic" and (axial_strain_max is not None or monotonic_inertial_number is not None):
         raise ParameterError("axial_strain_max and monotonic_inertial_number apply to the monotonic tests only")
     it = integration() if dt_fraction is None else integration().replace(dt_fraction=dt_fraction)
-    return Case(test_id, scale, int(seed), material(lever_arm, rolling_radius=rolling_radius), it, prep, mono, cyc)
+    mat = material(lever_arm, rolling_radius=rolling_radius,
+                   rolling_limit_scale=1.0 if rolling_limit_scale is None else rolling_limit_scale)
+    return Case(test_id, scale, int(seed), mat, it, prep, mono, cyc)

@@ -103,9 +103,12 @@ def test_twisting_is_not_resisted():
     ("length", 12e-6, lambda a, rstar, mu_r: 12e-6),
     ("overlap", None, lambda a, rstar, mu_r: mu_r * a * a / rstar),     # μ_r·δ, δ = a²/R*
 ])
-def test_rolling_moment_capped_at_lever_arm_times_fn(lever, length, expected):
+@pytest.mark.parametrize("scale", [1.0, 0.3, 2.5])
+def test_rolling_moment_capped_at_lever_arm_times_fn(lever, length, expected, scale):
+    """|M_r| at the cap is s·L_r·F_n for each reading of L_r and the factor s (rolling_limit_scale)."""
     mu_r = 12.0 if lever != "radius" else 0.3
-    rr = RollingResistance(coefficient=mu_r if lever != "length" else 12.0, lever_arm=lever, length=length)
+    rr = RollingResistance(coefficient=mu_r if lever != "length" else 12.0, lever_arm=lever, length=length,
+                           limit_scale=scale)
     delta = 4e-3 * R
     sim = two_spheres(delta, material=Material(rolling=rr),
                       integration=Integration(local_damping=0.0, dt=1e-8))
@@ -113,7 +116,7 @@ def test_rolling_moment_capped_at_lever_arm_times_fn(lever, length, expected):
     sim.run(1)
     rstar = R / 2
     a = math.sqrt(rstar * delta)
-    mmax = expected(a, rstar, mu_r) * hertz_force(delta)
+    mmax = scale * expected(a, rstar, mu_r) * hertz_force(delta)
     t = sim.pair_table()
     assert np.linalg.norm(t.rolling_moment[0]) == pytest.approx(mmax, rel=1e-12)
     assert t.rolling_at_limit[0]
@@ -225,3 +228,23 @@ def test_sliding_and_rolling_flags_come_from_the_stored_state():
         assert not t.sliding[0] and not t.rolling_at_limit[0]
     sim, _, _ = _one_step_shear(100.0)                              # cap hit: both agree
     assert contact_arrays(sim)["status"][0] & 1 == 1 and sim.pair_table().sliding[0]
+
+
+def test_the_rolling_limit_scale_leaves_the_stiffness_and_at_one_the_configuration_as_it_was():
+    """s scales the limit only: below the cap the moment is k_r·ω·Δt whatever s; s = 1 is left out of the
+    recorded configuration, so every file and sample key written before the knob existed is unchanged."""
+    from liqdem import presets
+    moments = []
+    for s in (1.0, 0.3):
+        sim = two_spheres(4e-3 * R, material=Material(rolling=RollingResistance(limit_scale=s)),
+                          integration=Integration(local_damping=0.0, dt=1e-8))
+        sim.w[0] = (0.0, 0.0, 1e-3)       # far below the cap
+        sim.run(1)
+        moments.append(sim.pair_table().rolling_moment[0].copy())
+    assert np.array_equal(moments[0], moments[1])
+    c = presets.case("UC3", "ci", 1)
+    assert "limit_scale" not in c.to_dict()["material"]["rolling"]
+    assert presets.case("UC3", "ci", 1, rolling_limit_scale=0.4, mu_prep=0.2).to_dict()["material"]["rolling"][
+        "limit_scale"] == 0.4
+    with pytest.raises(Exception, match="no calibrated mu_prep for rolling_limit_scale=0.4"):
+        presets.case("UC3", "ci", 1, rolling_limit_scale=0.4)

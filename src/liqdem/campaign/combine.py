@@ -24,6 +24,8 @@ SUMMARY_VARS = {  # name: (units, long_name)
     "q_min_after_peak": ("Pa", "minimum deviator stress after the peak"),
     "q_final": ("Pa", "final deviator stress"),
     "p_final": ("Pa", "final mean effective stress"),
+    "p_min": ("Pa", "smallest mean effective stress of the test"),
+    "axial_strain_at_p_min": ("1", "axial strain at the smallest mean effective stress"),
     "axial_strain_final": ("1", "final axial strain"),
     "records": ("1", "number of recorded steps"),
     "n_particles": ("1", "number of particles"),
@@ -54,7 +56,8 @@ COORD_ATTRS = {"test": ("", "test id"), "seed": ("1", "seed of the random cloud"
                "rest_speed_ratio": ("1", "rest criterion of the rearrangement: rms speed over the boundary speed"),
                "monotonic_inertial_number": ("1", "inertial number of the monotonic tests' strain rate"),
                "preparation_inertial_number": ("1", "inertial number of the preparation's compressions"),
-               "stage_timing": ("", "how the preparation's step counts are read (time: at the reference step)")}
+               "stage_timing": ("", "how the preparation's step counts are read (time: at the reference step)"),
+               "rolling_limit_scale": ("1", "factor s on the rolling limit of the reading (M_max = s L_r F_n)")}
 
 
 def done_values(r, test: str, var: str):
@@ -98,7 +101,9 @@ def sample_measures(sample_file) -> dict | None:
 
 def combine(spec: Spec, failed=frozenset(), missing=frozenset()):
     """The combined Dataset of a campaign from its case files (NaN where missing or failed); the keys in
-    ``missing`` count as missing whatever their folder holds (e.g. a file of another configuration)."""
+    ``missing`` count as missing whatever their folder holds (e.g. a file of another configuration).
+    ``failed`` is a set of keys or a mapping {key: why}, whose text a failed case keeps as its ``end_reason``
+    ("failed: ...")."""
     from ..api import summary
     from ..schema import open_checked
     dims = list(spec.grid) or ["test"]
@@ -129,6 +134,8 @@ def combine(spec: Spec, failed=frozenset(), missing=frozenset()):
         if prep_only:
             if key in failed or key in missing or sm is None:
                 status[idx] = 1 if key in failed else 2
+                if key in failed:
+                    end[idx] = failure_reason(failed, key)
                 continue
             data["void_ratio_before_shear"][idx] = sm["void_ratio"]
             data["n_particles"][idx] = sm["n_particles"]
@@ -141,6 +148,8 @@ def combine(spec: Spec, failed=frozenset(), missing=frozenset()):
             ds = None
         if key in failed or key in missing or ds is None or problems:
             status[idx] = 1 if key in failed else 2
+            if key in failed:
+                end[idx] = failure_reason(failed, key)
             continue
         s = summary(ds)
         s.setdefault("initial_liquefaction_cycle", int(ds.attrs.get("initial_liquefaction_cycle", -1)))
@@ -164,7 +173,7 @@ def combine(spec: Spec, failed=frozenset(), missing=frozenset()):
                                    {"units": "1", "long_name": "shell number from the walls inward (1 d50 each)"}))
     out["status"] = (dims, status, {"units": "1", "long_name": "case status", "flag_values": np.array([0, 1, 2], np.int8),
                                      "flag_meanings": "done failed missing"})
-    out["end_reason"] = (dims, end, {"long_name": "why the test ended"})
+    out["end_reason"] = (dims, end, {"long_name": "why the test ended (a failed case: why it failed)"})
     out["response"] = (dims, response, response_attrs())
     from ..ncio import provenance
     out.attrs.update({"kind": "campaign", "title": f"liqdem campaign {spec.name}", "Conventions": "CF-1.8",
@@ -179,6 +188,14 @@ def combine(spec: Spec, failed=frozenset(), missing=frozenset()):
                       f"{', '.join(sorted(foreign)[:5])}{' ...' if len(foreign) > 5 else ''}", CombineWarning,
                       stacklevel=2)
     return out
+
+
+def failure_reason(failed, key: str) -> str:
+    """The end reason of the failed case ``key``: "failed: " and why (one line, at most 300 characters), or
+    "failed" where ``failed`` is a plain set of keys or holds no text for it."""
+    why = failed.get(key) if isinstance(failed, dict) else None
+    why = " ".join(str(why).split()) if why else "(no reason recorded)"
+    return f"failed: {why[:300]}"
 
 
 class CombineWarning(UserWarning):

@@ -215,8 +215,8 @@ def _run_locked(spec: Spec, out: Path, *, scheduler, workers, quiet, combine_onl
     failures, ran = [], 0
     if combine_only:     # the cases that failed in an earlier run stay failed, the others not done are missing
         ds_path = out / f"{spec.name}.nc"
-        before = {f["key"] for f in _earlier_failures(out, set(todo) | left_out)}
-        combine(spec, failed=before, missing=(set(todo) | left_out) - before).pipe(write_nc, ds_path)
+        before = {f["key"]: f.get("error", "") for f in _earlier_failures(out, set(todo) | left_out)}
+        combine(spec, failed=before, missing=(set(todo) | left_out) - set(before)).pipe(write_nc, ds_path)
         return {"total": len(points), "run": 0, "skipped": skipped, "failed": 0, "failed_before": len(before),
                 "missing": len(todo) + len(left_out) - len(before), "failures": [], "dataset": ds_path}
     # one preparation task per distinct sample; a case that cannot even be configured fails here
@@ -278,10 +278,10 @@ def _run_locked(spec: Spec, out: Path, *, scheduler, workers, quiet, combine_onl
     failures.sort(key=lambda f: f["key"])
     _write_json(out / "failures.json", sorted(failures + kept, key=lambda f: f["key"]))
     ds_path = out / f"{spec.name}.nc"
-    failed = {f["key"] for f in failures + kept}
-    combine(spec, failed=failed, missing=left_out - failed).pipe(write_nc, ds_path)
+    failed = {f["key"]: f.get("error", "") for f in failures + kept}
+    combine(spec, failed=failed, missing=left_out - set(failed)).pipe(write_nc, ds_path)
     return {"total": len(points), "run": ran, "skipped": skipped, "failed": len(failures),
-            "missing": len(left_out - failed), "failures": failures, "dataset": ds_path}
+            "missing": len(left_out - set(failed)), "failures": failures, "dataset": ds_path}
 
 
 def _earlier_failures(out: Path, keys: set) -> list[dict]:

@@ -226,9 +226,9 @@ def contact_params(material) -> ContactParams:
     if rr is None:
         jn, mu_r, lever, length, radius_mode = 0.0, 0.0, 0, 0.0, 0
     else:
-        jn, mu_r = rr.stiffness_coefficient, rr.coefficient
+        jn, mu_r = rr.stiffness_coefficient, rr.coefficient * rr.limit_scale    # s·L_r (×1.0 is exact)
         lever = LEVER_ARMS.index(rr.lever_arm)
-        length = rr.length or 0.0
+        length = (rr.length or 0.0) * rr.limit_scale
         radius_mode = ROLLING_RADII.index(rr.radius)
     return ContactParams(float(material.effective_modulus), float(material.shear_modulus),
                          float(material.poisson_ratio), float(material.friction), float(jn), float(mu_r),
