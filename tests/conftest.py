@@ -2,7 +2,7 @@ import os
 
 os.environ.setdefault("MPLBACKEND", "Agg")
 
-import liqdem  # noqa: E402,F401  (first: it pins OpenBLAS's kernels before numba loads numpy)
+import liqdem  # noqa: E402,F401  (sets numba's cache folder and threading layer before numba is configured)
 
 import numba  # noqa: E402
 import pytest  # noqa: E402
@@ -32,7 +32,7 @@ def dense_sample():
 
 @pytest.fixture
 def sample(dense_sample):
-    from liqdem.checkpoint import from_dataset, to_dataset
+    from liqdem.state_file import from_dataset, to_dataset
     return from_dataset(to_dataset(dense_sample))
 
 
@@ -41,9 +41,9 @@ def ci_sample(tmp_path_factory):
     """``ci_sample(test, directory)`` puts the ci-scale sample (seed 1, this configuration) of ``test``
     into ``directory`` as ``<sample>.sample.nc`` and returns its path.
 
-    Each sample is made once per session: copied from ``data/ci`` (the claims tests' data) or from
-    ``$LIQDEM_CI_SAMPLES`` (default ``/tmp/base_ci``) when a file there was made with this
-    configuration, else prepared (20-40 s on one core).
+    Each sample is made once per session: copied from ``data/ci`` (the claims tests' data) or, if set, from
+    ``$LIQDEM_CI_SAMPLES`` when a file there was made with this configuration, else prepared under pytest's
+    temporary folder (20-40 s on one core).
     """
     import shutil
     from pathlib import Path
@@ -59,7 +59,9 @@ def ci_sample(tmp_path_factory):
         if sid not in made:
             c = presets.case(sid, "ci", 1)
             path = store / f"{sid}.sample.nc"
-            for src in (root / "data" / "ci", Path(os.environ.get("LIQDEM_CI_SAMPLES", "/tmp/base_ci"))):
+            sources = [root / "data" / "ci"] + ([Path(os.environ["LIQDEM_CI_SAMPLES"])]
+                                                 if os.environ.get("LIQDEM_CI_SAMPLES") else [])
+            for src in sources:
                 if (src / path.name).is_file():
                     shutil.copyfile(src / path.name, path)
                     try:

@@ -315,7 +315,7 @@ def test_the_default_rate_check_reuses_the_robustness_samples():
 
 
 def test_a_second_campaign_on_the_same_folder_is_refused_at_once(tmp_path):
-    """Two campaigns on one output folder mixed their cases (issue 34, probe item 1): the folder is locked
+    """Two campaigns on one output folder mixed their cases: the folder is locked
     for the whole run, so the second is refused before it runs or combines anything."""
     from liqdem.api import RunRefused, output_lock
     from liqdem.campaign.run import CAMPAIGN_LOCK

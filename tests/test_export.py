@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 from liqdem import export
-from liqdem.checkpoint import save_sample
+from liqdem.state_file import save_sample
 from liqdem.cli import main
 from liqdem.measure import contact_arrays
 from liqdem.ncio import read_dataset, write_dataset
@@ -30,7 +30,7 @@ def _history_attrs(sim):
 @pytest.fixture(scope="module")
 def files(dense_sample, tmp_path_factory):
     """A sample file and a history file with three snapshots of the sample sheared a little."""
-    from liqdem.checkpoint import from_dataset, to_dataset
+    from liqdem.state_file import from_dataset, to_dataset
     from liqdem.control import AxisControl, CellControl
     d = tmp_path_factory.mktemp("export")
     sim = from_dataset(to_dataset(dense_sample))
@@ -65,7 +65,7 @@ def test_checkpoint_round_trip_keeps_positions_and_old_checkpoints_still_load(fi
 
     import xarray as xr
 
-    from liqdem.checkpoint import load_sample
+    from liqdem.state_file import load_sample
     d, _ = files
     sim, _ = load_sample(d / "S.sample.nc")
     rec = Recorder()  # through the checkpoint format and back
@@ -151,7 +151,7 @@ def test_one_record_and_the_sample_in_vtk(files, tmp_path):
     np.testing.assert_allclose(p.point_data["velocity"] - s["velocity"].values, affine, rtol=1e-12, atol=1e-18)
     m = meshio.read(tmp_path / "S.sample_contacts.vtu")
     nc = m.cells_dict["line"].shape[0]
-    from liqdem.checkpoint import load_sample
+    from liqdem.state_file import load_sample
     z = load_sample(d / "S.sample.nc")[0].measure().coordination_number
     assert nc == pytest.approx(z * s.sizes["particle"] / 2)
     assert p.point_data["coordination"].sum() == 2 * nc
@@ -199,7 +199,7 @@ def test_cli_export_and_its_one_line_refusals(files, tmp_path, capsys):
     old = ds.drop_vars(["snapshot_position", "snapshot_cell", "radius", "contact_status"])
     old.attrs["schema_version"] = "1.0.0"
     write_dataset(old, tmp_path / "old.nc", "history")
-    cases = [(["--out", str(tmp_path / "afile")], "existing file"),
+    cases = [(["--out", str(tmp_path / "afile")], "is a file; it must name a directory"),
              (["--record", "5"], "one of"),
              (["--format", "xyz", "--record", "-1"], "one of")]
     for extra, needle in cases:

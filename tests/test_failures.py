@@ -1,4 +1,4 @@
-"""Clear failures (issue 13, cases 3-6): one line instead of a traceback, checks before any computation,
+"""Clear failures: one line instead of a traceback, checks before any computation,
 meaningless runs refused or reported as such."""
 
 import contextlib

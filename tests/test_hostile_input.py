@@ -1,4 +1,4 @@
-"""Specs and options a fault probe found mishandled (issue 34, probe items 3-5): each is refused in one line
+"""Specs and options a fault probe found mishandled: each is refused in one line
 naming what is wrong, before anything is expanded or run, and a small walled run keeps its result."""
 
 import os

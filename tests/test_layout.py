@@ -83,6 +83,21 @@ def test_no_import_circle():
     assert circles == []
 
 
-def test_the_top_level_stays_small():
-    top = sorted(p.name for p in PKG.glob("*.py"))
-    assert len(top) <= 21, top
+MODULE_LINES = 400
+"""The brief's limit: no module over about 400 lines without a reason."""
+OVER_THE_LIMIT = {
+    "schema.py": "the one validator of every file kind, driven by data_schema/schema.json",
+    "cli.py": "every subcommand's options and help; the knobs' options come from liqdem.knobs",
+    "simulation.py": "state, neighbour list, stepping, walls and recording in one class: to be split",
+    "studies/ensemble.py": "the compact files of five campaigns: to be split per file",
+    "studies/figures.py": "plotting and tables together: to be split",
+}
+"""The modules allowed over :data:`MODULE_LINES`, each with its reason; a module that gets under the limit
+must leave the list (so the list cannot go stale)."""
+
+
+def test_no_module_is_over_the_limit_without_a_reason():
+    lines = {str(p.relative_to(PKG)): len(p.read_text().splitlines()) for p in PKG.rglob("*.py")}
+    over = {m for m, n in lines.items() if n > MODULE_LINES}
+    assert over - set(OVER_THE_LIMIT) == set(), {m: lines[m] for m in over - set(OVER_THE_LIMIT)}
+    assert set(OVER_THE_LIMIT) - over == set(), "under the limit now: take them off OVER_THE_LIMIT"

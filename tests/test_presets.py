@@ -16,7 +16,11 @@ def test_the_default_row_has_a_calibration_record_in_package_data():
     assert DEFAULT_ROW in presets.CALIBRATIONS
     f = presets.calibration_file(*DEFAULT_ROW)
     assert f.parent.name == "data" and f.parent.parent.name == "liqdem" and f.is_file()
-    assert presets.DEFAULT_MU_PREP_SOURCE == "calibrated"
+    # a case given no μ_prep takes the record's calibrated value, not the paper's
+    cal = presets.calibrated_mu_prep(presets.CALIBRATIONS[DEFAULT_ROW])
+    for s in ("UC1", "UC2", "UC3"):
+        got = presets.case(s, "quick", 1).preparation.mu_prep
+        assert got == cal[s] and got != presets.MU_PREP[s]
 
 
 @pytest.mark.parametrize("row", sorted(presets.CALIBRATIONS))
@@ -101,6 +105,7 @@ def test_table1_renders_every_field_with_its_unit():
     assert ("p0", 100e3, "Pa", "Confining pressure before shear.") in rows
 
 
-def test_paper_scale_is_table1s_particle_number():
-    assert presets.SCALES["paper"] == presets.TABLE1.n_particles
-    assert presets.case("UC1", "paper").preparation.n_particles == presets.TABLE1.n_particles
+def test_paper_scale_is_the_papers_particle_number():
+    """The paper's specimens hold 13 528 spheres (its §2); the paper scale prepares that many."""
+    assert presets.case("UC1", "paper").preparation.n_particles == 13528
+    assert presets.case("UC1-cyclic", "paper", 2).preparation.n_particles == 13528

@@ -1,4 +1,4 @@
-"""Nothing silently wrong, nothing silently lost (issue 26): state digests, outputs that are not ours,
+"""Nothing silently wrong, nothing silently lost: state digests, outputs that are not ours,
 one writer per output, Ctrl-C during a write, files that are not what a command reads."""
 
 import os
@@ -67,7 +67,7 @@ def test_a_sample_whose_digest_was_removed_is_refused(small_sample, tmp_path):
 @pytest.mark.parametrize("attr, value", [("void_ratio", 0.123), ("preparation_converged", 0),
                                          ("preparation_key", "{}"), ("test_id", "UC3")])
 def test_a_changed_attribute_that_a_later_step_reads_is_refused(small_sample, tmp_path, attr, value):
-    """An attribute outside the digest was trusted (issue 34, probe item 2): a sample whose void_ratio was
+    """An attribute outside the digest was trusted: a sample whose void_ratio was
     set to 0.123 validated, and a run wrote e0 = 0.123 under the same sample digest.  The digest covers
     every attribute a later step reads."""
     c, src = small_sample
@@ -106,7 +106,7 @@ def test_a_changed_checkpoint_is_refused_for_resume(small_sample, tmp_path):
     from liqdem.protocols.history import checkpoint_dataset  # noqa: F401 (the writer of the file below)
     # a checkpoint as a killed run leaves it: rewrite one from the finished state, then damage it
     ck = checkpoint_paths(out)[0]
-    from liqdem.checkpoint import from_dataset
+    from liqdem.state_file import from_dataset
     from liqdem.ncio import read_dataset
     from liqdem.protocols.history import Recorder, save_partial
     sim = from_dataset(read_dataset(tmp_path / "UC1.sample.nc"))
@@ -224,7 +224,7 @@ def test_ctrl_c_in_the_python_api_stops_at_a_decision_and_the_checkpoint_resumes
 
 
 def test_export_reads_a_checkpoint_and_refuses_a_campaign_file_in_one_line(small_sample, tmp_path, capsys):
-    from liqdem.checkpoint import from_dataset
+    from liqdem.state_file import from_dataset
     from liqdem.ncio import read_dataset
     from liqdem.protocols.history import Recorder, checkpoint_paths, save_partial
     c, src = small_sample

@@ -1,4 +1,4 @@
-"""Resuming killed runs (issue 13, cases 1, 2 and parts of 4 and 6): a checkpoint is continued only by
+"""Resuming killed runs: a checkpoint is continued only by
 the run it belongs to, any kill leaves a resumable state, samples of other runs are never overwritten."""
 
 import hashlib

@@ -44,16 +44,28 @@ def test_the_secant_meets_each_target_on_the_seed_mean_in_lock_step(monkeypatch)
 
 
 def test_size_offsets_are_quick_minus_paper_scale_walled_e_per_seed():
+    """Checked by what the offset must do, not by computing it again: lowering every paper-scale walled e of
+    one sample by c raises that sample's offset by exactly c and leaves the others; a paper-scale seed
+    without a quick counterpart is not used; the smaller box is looser."""
     ds = study.load(BEYOND)
     checks = xr.load_dataset(BEYOND / "preparation_checks.nc")
     off = sc.size_offsets(ds, checks, "contact_radius")
-    pw = checks.isel(run=np.nonzero((checks["group"].values == "paper_walls") & (checks["sample"].values == "UC2")
-                                    & (checks["lever_arm"].values == "contact_radius"))[0])
-    quick = ds.sel(boundary="walls", lever_arm="contact_radius", test="UC2")
-    by_seed = dict(zip(quick["seed"].values.tolist(), quick["void_ratio_before_shear"].values))
-    expect = np.mean([by_seed[int(k)] - e for k, e in zip(pw["seed"].values, pw["void_ratio"].values)])
-    assert off["UC2"] == pytest.approx(expect, abs=1e-12)
-    assert all(v > 0 for v in off.values())                            # the smaller box is looser
+    assert set(off) == {"UC1", "UC2", "UC3"} and all(v > 0 for v in off.values())
+    rows = (checks["group"].values == "paper_walls") & (checks["sample"].values == "UC2") \
+        & (checks["lever_arm"].values == "contact_radius")
+    shifted = checks.copy(deep=True)
+    shifted["void_ratio"].values[rows] -= 0.0125
+    off2 = sc.size_offsets(ds, shifted, "contact_radius")
+    assert off2["UC2"] == pytest.approx(off["UC2"] + 0.0125, abs=1e-12)
+    assert off2["UC1"] == off["UC1"] and off2["UC3"] == off["UC3"]
+    quick_seeds = set(ds.sel(boundary="walls", lever_arm="contact_radius", test="UC2")["seed"].values.tolist())
+    extra = shifted.copy(deep=True)
+    unmatched = [i for i in np.nonzero(rows)[0] if int(extra["seed"].values[i]) in quick_seeds][:1]
+    if unmatched:                 # a seed the quick row lacks: its paper-scale value must not count
+        extra["seed"].values[unmatched[0]] = 10 ** 6
+        extra["void_ratio"].values[unmatched[0]] += 1.0
+        off3 = sc.size_offsets(ds, extra, "contact_radius")
+        assert abs(off3["UC2"] - off2["UC2"]) < 0.1
     without = checks.isel(run=np.nonzero(checks["lever_arm"].values != "overlap")[0])
     with pytest.raises(ValueError, match="overlap"):     # a reading in the study without paper-scale samples
         sc.size_offsets(ds, without, "overlap")

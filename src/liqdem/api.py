@@ -26,7 +26,7 @@ import numba
 import numpy as np
 import xarray as xr
 
-from .checkpoint import from_dataset, save_sample
+from .state_file import from_dataset, save_sample
 from .ncio import interrupts_deferred, read_dataset, remove_stale_temps, write_dataset
 from .presets import Case, sample_of
 from .protocols.history import CheckpointTarget, read_checkpoint, remove_partial
@@ -362,11 +362,6 @@ def amplitude_reached(cycles, state) -> dict:
     if int(state.liquefaction_cycle_ru) != 1:
         out["initial_liquefaction_cycle"] = -1
     return out
-
-
-def open_history(path) -> xr.Dataset:
-    """Open and validate a test history file."""
-    return read_dataset(path, "history")
 
 
 def summary(ds: xr.Dataset) -> dict:

@@ -72,7 +72,7 @@ def wrap_into_cell(x: np.ndarray, h: np.ndarray) -> np.ndarray:
 
 def _sample_state(ds) -> State:
     """The one state of a sample Dataset (or of a checkpoint's, :func:`liqdem.protocols.history.checkpoint_sample`)."""
-    from .checkpoint import from_dataset
+    from .state_file import from_dataset
     from .measure import contact_arrays
     sim, attrs = from_dataset(ds), dict(ds.attrs)
     c = contact_arrays(sim)

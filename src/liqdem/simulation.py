@@ -57,7 +57,7 @@ class NumericalInstability(RuntimeError):
 class Simulation:
     """A periodic packing of spheres under cell control.
 
-    Build it with :meth:`from_packing` (or :func:`liqdem.checkpoint.load_sample`), set
+    Build it with :meth:`from_packing` (or :func:`liqdem.state_file.load_sample`), set
     :attr:`control`, then call :meth:`run`.  Measurements come from :meth:`measure`
     (see :mod:`liqdem.measure`); the pairs and their forces from :meth:`pair_table`.
     """

@@ -2,12 +2,15 @@
 
 Each asserts that :mod:`liqdem.claims`, with the criteria and tolerances stated there, finds the
 claim reproduced; the claims are those of its registry (``claims.ids()``).  A claim that does not
-reproduce at this scale is marked ``xfail`` (not strict) in ``XFAIL_QUICK``, keyed by claim id, with
-our numbers; the criteria are never loosened to make a test pass.  The numbers in the reasons are
-from the quick data of 2026-12-21 (AMD EPYC, znver3), in the default configuration (six walls, lever
+reproduce at this scale is marked ``xfail(strict=True)`` in ``XFAIL_QUICK``, keyed by claim id, with the
+outcome it is expected to have and our numbers: the test raises the exception of the outcome it finds
+(:class:`Partly` or :class:`NotReproduced`) and the mark expects that one, so a claim that starts to hold
+(XPASS) or fails differently (another outcome, another error) fails the run and the list must be updated.
+The criteria are never loosened to make a test pass.  The numbers in the reasons are
+from the quick data in the default configuration (six walls, lever
 arm μ_r·a, μ_prep calibrated on seeds 1–3 at quick scale: 0.1561 / 0.2300 / 0.2545).  Every x86-64
 machine with AVX2 and FMA computes the same bits (``tests/test_machine_bits.py``); the same seed-1
-files are the robustness campaign's seed 1.  An xfail that passes elsewhere shows as XPASS.  How often each claim holds over five seeds and at the paper's size: the
+files are the robustness campaign's seed 1.  How often each claim holds over five seeds and at the paper's size: the
 book's status chapter.
 """
 
@@ -17,7 +20,25 @@ from liqdem import claims
 
 pytestmark = pytest.mark.claims
 
-XFAIL_QUICK = {  # claim id -> why it is expected not to hold at quick scale (the only list of expected failures)
+class ClaimNotReproduced(AssertionError):
+    """A claim's outcome is not "reproduced"; the subclass names the outcome."""
+
+
+class Partly(ClaimNotReproduced):
+    """Outcome "partly"."""
+
+
+class NotReproduced(ClaimNotReproduced):
+    """Outcome "not reproduced" (or any outcome other than reproduced and partly)."""
+
+
+XFAIL_QUICK = {  # claim id -> (expected outcome's exception, why it is expected not to hold at quick scale)
+    "UC1-cyclic-ninth-cycle": NotReproduced,
+    "UC1-cyclic-liquefaction": Partly,
+    "UC2-force-trends": Partly,
+}
+"""The only list of expected failures: the outcome each is expected to have (the exception it raises)."""
+WHY = {
     "UC1-cyclic-ninth-cycle":
         "quick (N = 4000, walls, e = 0.787): initial liquefaction in cycle 15, six cycles after the paper's 9th "
         "(12-15 over seeds 1-5 of the robustness campaign): the dense sample resists cyclic loading longer than "
@@ -34,20 +55,22 @@ XFAIL_QUICK = {  # claim id -> why it is expected not to hold at quick scale (th
 
 def _param(cid):
     if cid in XFAIL_QUICK:
-        return pytest.param(cid, id=cid, marks=pytest.mark.xfail(reason=XFAIL_QUICK[cid], strict=False))
+        return pytest.param(cid, id=cid, marks=pytest.mark.xfail(reason=WHY[cid], strict=True,
+                                                                 raises=XFAIL_QUICK[cid]))
     return pytest.param(cid, id=cid)
 
 
 @pytest.mark.parametrize("claim_id", [_param(c) for c in claims.ids()])
 def test_claim(claims_results, claim_id):
     r = claims_results[claim_id]
-    assert r.outcome == "reproduced", f"{claim_id}: {r.outcome}: {r.our_result}"
+    if r.outcome != "reproduced":
+        raise (Partly if r.outcome == "partly" else NotReproduced)(f"{claim_id}: {r.outcome}: {r.our_result}")
 
 
 def test_every_claim_is_evaluated(claims_results):
     """:func:`liqdem.claims.evaluate` decides every registered claim once; every xfail names one."""
     assert list(claims_results) == list(claims.ids())
-    assert set(XFAIL_QUICK) <= set(claims.ids())
+    assert set(XFAIL_QUICK) <= set(claims.ids()) and set(WHY) == set(XFAIL_QUICK)
 
 
 def test_evaluate_all_matches(claims_dir, claims_results):

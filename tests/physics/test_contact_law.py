@@ -164,7 +164,7 @@ def test_torques_balance_forces():
 def test_contact_history_dropped_when_contact_opens_right_after_a_rebuild(how, tmp_path):
     """The list's per-pair state is rebuilt (list rebuild, or restart from a file) while a pair still
     carries shear history; if it is open at the very next force evaluation, its history must go too."""
-    from liqdem.checkpoint import load_sample, save_sample
+    from liqdem.state_file import load_sample, save_sample
     sim = _sheared_pair()
     # open the contact by a gap smaller than the skin, so the pair stays in the list
     sim.s[0, 0] -= 2e-3 * R / sim.h[0, 0]
@@ -181,31 +181,68 @@ def test_contact_history_dropped_when_contact_opens_right_after_a_rebuild(how, t
     assert not (t.shear_force.any() or t.rolling_moment.any())
 
 
+@pytest.mark.parametrize("r2", [R, 0.7 * R])
+def test_a_head_on_collision_lasts_the_analytic_hertz_contact_duration(r2):
+    """Two spheres meeting at v0 without damping stay in contact for t_c = 2.9432·δ_max/v0 with
+    δ_max = (15 m* v0² / (16 E* √R*))^(2/5) (Hertz's impact, e.g. Johnson, *Contact Mechanics*, §11.4), and
+    part at v0 (no energy lost).  Measured from the run, independently of the law's own formulas."""
+    mat = Material(rolling=None, friction=0.0)
+    v0 = 0.05
+    sim = two_spheres(-0.001 * R, r2=r2, material=mat, integration=Integration(local_damping=0.0, dt=2e-9))
+    sim.v[0] = (0.5 * v0, 0.0, 0.0)
+    sim.v[1] = (-0.5 * v0, 0.0, 0.0)
+    rstar = R * r2 / (R + r2)
+    m1, m2 = (mat.density * 4.0 / 3.0 * math.pi * r ** 3 for r in (R, r2))
+    mstar = m1 * m2 / (m1 + m2)
+    dmax = (15.0 * mstar * v0 ** 2 / (16.0 * mat.effective_modulus * math.sqrt(rstar))) ** 0.4
+    tc = 2.9432 * dmax / v0
+    touching, steps, seen = 0, 0, 0.0
+    while steps < 20 * tc / 2e-9:
+        sim.run(1)
+        steps += 1
+        t = sim.pair_table()
+        on = bool(t.touching[0])
+        seen = max(seen, float(t.normal_force[0]))
+        touching += on
+        if touching and not on:
+            break
+    assert touching * 2e-9 == pytest.approx(tc, rel=5e-3)
+    assert seen == pytest.approx(hertz_force(dmax, R, r2, mat), rel=1e-2)         # F_max = K δ_max^{3/2}
+    assert sim.v[1, 0] - sim.v[0, 0] == pytest.approx(v0, rel=1e-3)                 # elastic: parts at v0
+
+
+def _stiffness(kind, delta, r2, mat, h=1e-3):
+    """A contact stiffness measured from the forces the law computes: normal dF_n/dδ by a central
+    difference of two overlaps; tangential and rolling from the increment of one step at a small rate."""
+    if kind == "normal":
+        f = [two_spheres(d, r2=r2, material=mat).pair_table().normal_force[0] for d in (delta * (1 - h), delta * (1 + h))]
+        return (f[1] - f[0]) / (2 * h * delta)
+    sim = two_spheres(delta, r2=r2, material=mat, integration=Integration(local_damping=0.0, dt=1e-10))
+    if kind == "tangential":
+        sim.v[0] = (0.0, 1e-6, 0.0)
+        sim.run(1)
+        return -sim.pair_table().shear_force[0, 1] / (1e-6 * 1e-10)
+    sim.w[0] = (0.0, 0.0, 1e-3)
+    sim.run(1)
+    return -sim.pair_table().rolling_moment[0, 2] / (1e-3 * 1e-10)
+
+
 @pytest.mark.parametrize("radius", ["ri_rj", "r_star", "r_tilde"])
 @pytest.mark.parametrize("r2, rel", [(R, 1e-2), (0.8 * R, 3e-3), (1.2 * R, 1e-4)])
-@pytest.mark.parametrize("density_scale", [1.0, 7.3])
-def test_time_step_formula_matches_the_contact_law(radius, r2, rel, density_scale):
-    """Simulation.omega2 (the automatic time step's reference) is the contact law's stiffest mode, and
-    that mode is the formula of the model chapter (normal, tangential with the lever arms, rolling),
-    written out here independently."""
-    import math
-
-    from liqdem.kernels.contact_law import pair_omega2
-    mat = Material(rolling=RollingResistance(radius=radius))
-    sim = two_spheres(rel * R, r2=r2, material=mat, integration=Integration(density_scale=density_scale))
-    m = mat.density * density_scale * (4.0 / 3.0) * math.pi * np.array([R, r2]) ** 3
-    inertia = 0.4 * m * np.array([R, r2]) ** 2
-    want = pair_omega2(R, r2, rel * R, 1 / m[0] + 1 / m[1], 1 / inertia[0], 1 / inertia[1], sim.contact_params)
-    assert want > 0.0
-    assert sim.omega2(R, r2, rel * R) == want
-    rstar, delta = R * r2 / (R + r2), rel * R
-    a = math.sqrt(rstar * delta)
-    kn, ks = 2.0 * mat.effective_modulus * a, 4.0 * mat.shear_modulus * a / (2.0 - mat.poisson_ratio)
-    l1, l2 = R - delta / 2, r2 - delta / 2
-    om = max(kn * (1 / m[0] + 1 / m[1]), ks * (1 / m[0] + 1 / m[1] + l1 * l1 / inertia[0] + l2 * l2 / inertia[1]))
-    r2r = {"ri_rj": R * r2, "r_star": rstar ** 2, "r_tilde": 4 * rstar ** 2}[radius]
-    om = max(om, mat.rolling.stiffness_coefficient * ks * r2r * (1 / inertia[0] + 1 / inertia[1]))
-    assert want == pytest.approx(om, rel=1e-14)
+def test_the_time_step_reference_is_the_stiffest_measured_mode(radius, r2, rel):
+    """Simulation.omega2 (the automatic step's reference) against the modes of the two-sphere contact built
+    from stiffnesses measured on the law's forces: normal k_n·Σ1/m, tangential k_s·(Σ1/m + Σl²/I) with the
+    lever arms l = R − δ/2, rolling k_r·Σ1/I.  A wrong stiffness in the law, or a wrong mode, moves it."""
+    mat = Material(rolling=RollingResistance(radius=radius), friction=0.5)
+    delta = rel * R
+    sim = two_spheres(delta, r2=r2, material=mat)
+    m = mat.density * (4.0 / 3.0) * math.pi * np.array([R, r2]) ** 3
+    inv_m, inv_i = np.sum(1 / m), 1 / (0.4 * m * np.array([R, r2]) ** 2)
+    levers = np.array([R, r2]) - delta / 2
+    kn, ks, kr = (_stiffness(k, delta, r2, mat) for k in ("normal", "tangential", "rolling"))
+    modes = (kn * inv_m, ks * (inv_m + np.sum(levers ** 2 * inv_i)), kr * np.sum(inv_i))
+    assert sim.omega2(R, r2, delta) == pytest.approx(max(modes), rel=1e-5)
+    assert kn == pytest.approx(2.0 * mat.effective_modulus * math.sqrt(R * r2 / (R + r2) * delta), rel=1e-5)
 
 
 def test_sliding_and_rolling_flags_come_from_the_stored_state():

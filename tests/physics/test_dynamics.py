@@ -6,7 +6,7 @@ import numba
 import numpy as np
 import pytest
 
-from liqdem.checkpoint import from_dataset, load_sample, save_sample, to_dataset
+from liqdem.state_file import from_dataset, load_sample, save_sample, to_dataset
 from liqdem.control import AxisControl, CellControl
 from liqdem.measure import elastic_energy, kinetic_energy
 from liqdem.packing import random_cloud

@@ -12,7 +12,7 @@ import math
 import numpy as np
 import pytest
 
-from liqdem.checkpoint import from_dataset, to_dataset
+from liqdem.state_file import from_dataset, to_dataset
 from liqdem.control import AxisControl, CellControl
 from liqdem.measure import contact_arrays, stress_tensor
 from liqdem.params import Integration, Material, RollingResistance

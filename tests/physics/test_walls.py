@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from liqdem.checkpoint import from_dataset, to_dataset
+from liqdem.state_file import from_dataset, to_dataset
 from liqdem.control import AxisControl, CellControl, WallControl
 from liqdem.measure import kinetic_energy, love_weber, wall_stresses
 from liqdem.params import Integration, Material, ParameterError
@@ -150,7 +150,7 @@ def test_undrained_walls_keep_the_volume(walled_sample):
 
 
 def test_walled_restart_is_bit_identical(walled_sample, tmp_path):
-    from liqdem.checkpoint import load_sample, save_sample
+    from liqdem.state_file import load_sample, save_sample
     a = from_dataset(to_dataset(walled_sample))
     a.control = WallControl.undrained(AxisControl.strain_rate(5.0))
     a.run(700)

@@ -113,7 +113,7 @@ def test_walled_specimen_runs_end_to_end_and_writes_valid_files(workdir, test):
 
 def test_cyclic_rate_is_capped_by_the_inertial_number_until_initial_liquefaction(workdir):
     """Up to initial liquefaction the cyclic loading runs at I ≤ the cap (the floor min_rate is off);
-    the floor switches on at the check where a criterion is first met (issue 11, item 4)."""
+    the floor switches on at the check where a criterion is first met."""
     c = _case("UC1-cyclic", q_amp=80e3, max_cycles=6)
     cfg = c.cyclic
     ds = api.run_case(c, workdir / "cyclic-floor", checkpoint_every_s=None)

@@ -25,10 +25,10 @@ runs, so an unreachable scheduler is one line, not a half-minute wait and a trac
 from .combine import (COORD_ATTRS, PROFILE_SHELLS, SAMPLE_VARS, SUMMARY_VARS, combine, done_values,  # noqa: F401
                       liquefied_n_l, sample_measures)
 from .run import is_done, prepare_one, prepare_samples, run_campaign, run_one, sample_done  # noqa: F401
-from .spec import (GRID_DEFAULTS, GRID_NAMES, OVERRIDES, Spec, case_kwargs, load_spec,  # noqa: F401
+from .spec import (GRID_DEFAULTS, GRID_NAMES, OVERRIDES, CampaignSpec, case_kwargs, load_spec,  # noqa: F401
                    parse_selection, parse_spec, sample_file_of, selected)
 
 __all__ = ["COORD_ATTRS", "PROFILE_SHELLS", "SAMPLE_VARS", "SUMMARY_VARS", "combine", "done_values", "liquefied_n_l",
            "sample_measures", "is_done", "run_campaign", "run_one", "prepare_one", "prepare_samples", "sample_done", "GRID_DEFAULTS",
-           "GRID_NAMES", "OVERRIDES", "Spec", "case_kwargs", "load_spec", "parse_selection", "parse_spec",
+           "GRID_NAMES", "OVERRIDES", "CampaignSpec", "case_kwargs", "load_spec", "parse_selection", "parse_spec",
            "sample_file_of", "selected"]

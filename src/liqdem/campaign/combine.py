@@ -15,7 +15,7 @@ import xarray as xr
 
 from ..claims.responses import response_attrs, response_code
 from ..params import ParameterError
-from .spec import GRID_DEFAULTS, Spec, case_kwargs, sample_file_of
+from .spec import GRID_DEFAULTS, CampaignSpec, case_kwargs, sample_file_of
 
 SUMMARY_VARS = {  # name: (units, long_name)
     "void_ratio_before_shear": ("1", "void ratio before shear (e0)"),
@@ -79,7 +79,7 @@ def sample_measures(sample_file) -> dict | None:
     """The :data:`SAMPLE_VARS` and the shell profile (``void_ratio_shell``, :data:`PROFILE_SHELLS` values)
     of a sample file, and its global void ratio; None if the file is missing or invalid."""
     from .. import porosity
-    from ..checkpoint import from_dataset
+    from ..state_file import from_dataset
     from ..measure import void_ratio
     from ..schema import open_checked
     if sample_file is None or not Path(sample_file).is_file():
@@ -99,7 +99,7 @@ def sample_measures(sample_file) -> dict | None:
     return out
 
 
-def combine(spec: Spec, failed=frozenset(), missing=frozenset()):
+def combine(spec: CampaignSpec, failed=frozenset(), missing=frozenset()):
     """The combined Dataset of a campaign from its case files (NaN where missing or failed); the keys in
     ``missing`` count as missing whatever their folder holds (e.g. a file of another configuration).
     ``failed`` is a set of keys or a mapping {key: why}, whose text a failed case keeps as its ``end_reason``

@@ -18,7 +18,7 @@ from pathlib import Path
 
 from ..params import ParameterError
 from .combine import combine, same_config, write_nc
-from .spec import Spec, case_kwargs, load_spec, parse_selection, sample_file_of, selected
+from .spec import CampaignSpec, case_kwargs, load_spec, parse_selection, sample_file_of, selected
 
 def sample_done(sample_file: Path, kw: dict) -> bool:
     """True if ``sample_file`` validates and holds the preparation of the case ``kw`` (prepare-only campaigns)."""
@@ -156,7 +156,7 @@ def _dask(scheduler, workers):
             cluster.close()
 
 
-def run_campaign(spec: Spec | str | os.PathLike, *, scheduler: str | None = None, workers: int = 2,
+def run_campaign(spec: CampaignSpec | str | os.PathLike, *, scheduler: str | None = None, workers: int = 2,
                  quiet: bool = False, combine_only: bool = False, only=None) -> dict:
     """Run (or resume) a campaign and write the combined Dataset.
 
@@ -169,7 +169,7 @@ def run_campaign(spec: Spec | str | os.PathLike, *, scheduler: str | None = None
     Returns ``{"total", "run", "skipped", "failed", "missing", "failures": [{key, error, ...}], "dataset": path}``.
     """
     from ..preflight import check_output_dir, check_scheduler
-    spec = spec if isinstance(spec, Spec) else load_spec(spec)
+    spec = spec if isinstance(spec, CampaignSpec) else load_spec(spec)
     if not quiet:
         import sys
         print(f"campaign {spec.name}: {spec.n_cases} case{'s' if spec.n_cases != 1 else ''} "
@@ -194,7 +194,7 @@ output folder while it runs or combines: two campaigns on one folder, of one spe
 their cases and overwrite each other's failure lists."""
 
 
-def _run_locked(spec: Spec, out: Path, *, scheduler, workers, quiet, combine_only, only) -> dict:
+def _run_locked(spec: CampaignSpec, out: Path, *, scheduler, workers, quiet, combine_only, only) -> dict:
     selection = only if isinstance(only, dict) else parse_selection(spec, only)
     points = {spec.key(pt): pt for pt in spec.cases()}
     prep_only = bool(spec.overrides.get("prepare_only"))

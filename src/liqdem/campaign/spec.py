@@ -50,7 +50,7 @@ OVERRIDES = knobs.override_names() + ("prepare_only",)
 
 
 @dataclass
-class Spec:
+class CampaignSpec:
     name: str
     out: Path
     grid: dict = field(default_factory=dict)  # gridded names -> tuple of values, GRID_NAMES order
@@ -97,7 +97,7 @@ def _check_value(where: str, name: str, v):
     return knobs.check_campaign(name, v, f"campaign spec: {where}")
 
 
-def parse_spec(d: dict, base: Path | str = ".") -> Spec:
+def parse_spec(d: dict, base: Path | str = ".") -> CampaignSpec:
     """Validate a spec mapping; relative ``out`` is taken relative to ``base``."""
     if not isinstance(d, dict):
         _err("(top level)", "must be a mapping with name, out and grid")
@@ -149,10 +149,10 @@ def parse_spec(d: dict, base: Path | str = ".") -> Spec:
                 _err("overrides.prepare_only", f"{shown(v)} must be true or false")
         else:
             _check_value(f"overrides.{k}", k, v)    # kept as written: the case's configuration is the user's
-    return Spec(name=name, out=out, grid=grid, overrides=dict(ov), samples=samples)
+    return CampaignSpec(name=name, out=out, grid=grid, overrides=dict(ov), samples=samples)
 
 
-def load_spec(path) -> Spec:
+def load_spec(path) -> CampaignSpec:
     """Read a YAML (``.yaml``/``.yml``) or TOML (``.toml``) spec file."""
     path = Path(path)
     if path.is_file() and path.stat().st_size > MAX_SPEC_BYTES:
@@ -210,7 +210,7 @@ def _load_yaml(text: str):
     return yaml.load(text, Loader=Loader)
 
 
-def parse_selection(spec: Spec, items) -> dict:
+def parse_selection(spec: CampaignSpec, items) -> dict:
     """``--only`` selections (``["test=UC3", "seed=1,2"]``) as {grid name: tuple of values}.
 
     Each name must be one of the spec's grid names and each value one of its grid values, else a
@@ -256,7 +256,7 @@ def case_kwargs(pt: dict, overrides: dict) -> dict:
     return knobs.campaign_case_kwargs({**pt, **{k: v for k, v in overrides.items() if k != "prepare_only"}})
 
 
-def sample_file_of(spec: Spec, kw: dict) -> Path:
+def sample_file_of(spec: CampaignSpec, kw: dict) -> Path:
     """The shared sample file (in ``spec.samples_dir``) of the case with :func:`case_kwargs` ``kw``."""
     from ..api import check_case, shared_sample_path
     from ..presets import case

@@ -5,7 +5,7 @@ kernel that takes a container costs what one that takes its arrays costs).  The 
 mutable in place; a container is replaced (``._replace``) when one of its arrays is
 reallocated (new radii, a rebuilt neighbour list).  Units SI, float64 unless stated.
 
-Persistent state (what a checkpoint stores, see :mod:`liqdem.checkpoint`):
+Persistent state (what a checkpoint stores, see :mod:`liqdem.state_file`):
 
 * :class:`Particles` – per particle;
 * :class:`Cell` – the periodic cell and its motion;

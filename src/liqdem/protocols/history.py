@@ -3,7 +3,7 @@
 A :class:`Recorder` collects one row of scalars per record (the variables of the
 ``history`` kind in ``data_schema/``) and optional snapshots of every contact and particle.  For a
 resumable run it writes, at chosen checks, ONE checkpoint file ``<out>.ckpt.nc`` (schema kind
-``checkpoint``): the simulation state (what :func:`liqdem.checkpoint.to_dataset` stores), the
+``checkpoint``): the simulation state (what :func:`liqdem.state_file.to_dataset` stores), the
 records so far, the protocol state and the identity of the run.  The file is written to a
 temporary name and renamed over the previous one, so a kill at any moment leaves either the
 previous checkpoint or the new one, whole.  :func:`load_partial` restores it.
@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from ..checkpoint import from_dataset, to_dataset
+from ..state_file import from_dataset, to_dataset
 from ..measure import contact_arrays
 from ..ncio import write_dataset
 from ..schema import SchemaError, open_checked

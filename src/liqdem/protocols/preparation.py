@@ -141,11 +141,6 @@ class PreparedSample:
                    or s.name == "rearrangement")
 
 
-def make_cloud(cfg: PreparationConfig, material: Material, integration: Integration, seed: int) -> Simulation:
-    """Stage 1: the loose random cloud (radii ``shrink``·R), particles in spatial order."""
-    return _cloud(cfg, material, integration, seed)[0]
-
-
 def _cloud(cfg, material, integration, seed):
     """(Simulation, the cloud's radius factor).
 

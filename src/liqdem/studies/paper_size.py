@@ -1,4 +1,4 @@
-"""The paper at its own size (issue 23): the φ0 curves, the rest criterion, the readings' response maps,
+"""The paper at its own size: the φ0 curves, the rest criterion, the readings' response maps,
 the size offsets and the decision rule written in ``book/campaigns/paper_size.md``, as tables.
 
 Inputs: the combined files (kind ``campaign``) of the specs ``book/campaigns/paper_size_*.yaml``, in
@@ -251,15 +251,6 @@ def size_offsets(quick, paper, phi0: float, var: str = "void_ratio_before_shear"
             continue
         out[s] = seed_mean(done_values(q.sel(seed=common), s, var)) - seed_mean(done_values(p.sel(seed=common), s, var))
     return out
-
-
-def n_l_seeds(row: dict) -> np.ndarray:
-    """N_L of the seeds that liquefied (empty if none or not run)."""
-    return np.zeros(0) if row["n_l"] is None else liquefied_n_l(row["n_l"])
-
-
-PHI0_RANGE = (0.2, 0.62)
-"""φ0 a calibration may pick: the knob's supported range (:mod:`liqdem.knobs`)."""
 
 
 def linear(x: float, xs, ys) -> float:

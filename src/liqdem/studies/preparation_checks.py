@@ -92,7 +92,7 @@ def case_of(job: Job):
 
 def row_of(job: Job, sample_file) -> dict:
     """The job's row of the table, measured on its sample file."""
-    from ..checkpoint import from_dataset
+    from ..state_file import from_dataset
     from ..schema import open_checked
     ds, problems = open_checked(sample_file, "sample")
     if ds is None or problems:
@@ -145,7 +145,7 @@ def table(rows: list[dict]):
 
 
 RATE_BOUND = 0.005
-"""The rate check's bound on |Δe| when the compression rate halves (issue 11, item 3)."""
+"""The rate check's bound on |Δe| when the compression rate halves."""
 
 
 def rate_pairs(ds) -> list[dict]:

@@ -1,6 +1,6 @@
 """Calibration of μ_prep for one row of the model-form study, on a seed ensemble.
 
-The model chapter's rule (issue 11): if no row of the study comes within ±0.01 of the paper's void
+The model chapter's rule: if no row of the study comes within ±0.01 of the paper's void
 ratios with the paper's μ_prep, the chosen row's μ_prep is calibrated, on at least three seeds at
 ``quick`` scale.  A *row* is a boundary (``periodic`` or ``walls``) and a reading of the rolling
 lever arm; its preparation is the study's (cloud solid fraction 0.45, the protocol's inertial number).
@@ -65,7 +65,7 @@ class Row:
 
 def _measured(sample_file, mu: float, seed: int) -> dict:
     """e and interior e at 100 kPa of one prepared sample file."""
-    from ..checkpoint import from_dataset
+    from ..state_file import from_dataset
     from ..schema import open_checked
     ds, problems = open_checked(sample_file, "sample")
     if ds is None or problems:

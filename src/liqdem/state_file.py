@@ -1,4 +1,4 @@
-"""Checkpoint/restart: a Simulation to a *sample* NetCDF file and back, bit for bit.
+"""The state file: a Simulation to a *sample* NetCDF file and back, bit for bit (samples and checkpoints).
 
 The sample file (schema kind ``sample``, see ``data_schema/``) holds the complete state: every
 persistent field of the state containers (:mod:`liqdem.kernels.state`) — particles, cell,
