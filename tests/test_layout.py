@@ -88,7 +88,6 @@ MODULE_LINES = 400
 OVER_THE_LIMIT = {
     "schema.py": "the one validator of every file kind, driven by data_schema/schema.json",
     "cli.py": "every subcommand's options and help; the knobs' options come from liqdem.knobs",
-    "simulation.py": "state, neighbour list, stepping, walls and recording in one class: to be split",
     "studies/ensemble.py": "the compact files of five campaigns: to be split per file",
     "studies/figures.py": "plotting and tables together: to be split",
 }

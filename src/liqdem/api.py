@@ -210,7 +210,7 @@ def _prepare_and_save(c: Case, path: Path, key: str, progress):
     wall = time.perf_counter() - t0
     stages = [dataclasses.asdict(s) for s in out.stages]
     attrs = {"test_id": sample_of(c.test_id), "preparation_key": key, "preparation_stages": json.dumps(stages),
-             "preparation_phase_wall_s": json.dumps(out.sim.wall.as_dict()),
+             "preparation_phase_wall_s": json.dumps(out.sim.timings.as_dict()),
              "preparation_wall_s": wall, "preparation_converged": int(out.converged), "scale": c.scale}
     save_sample(out.sim, path, seed=c.seed, stage="isotropic_p0", attrs=attrs)
     if not out.converged:
@@ -335,7 +335,7 @@ def _run_case(c, out_dir, out, resume, restart, restart_on_mismatch, allow_uncon
              "preparation_phase_wall_s": sattrs.get("preparation_phase_wall_s", "{}"),
              "preparation_converged": int(sattrs.get("preparation_converged", 1)),
              "sample_digest": sattrs["sample_digest"], "resumed_at_step": resumed_at,
-             "phase_wall_s": json.dumps(sim.wall.as_dict()),
+             "phase_wall_s": json.dumps(sim.timings.as_dict()),
              "threads": int(numba.get_num_threads()), "numba_threading_layer": str(numba.config.THREADING_LAYER),
              "config": config, **extra}
     if c.cyclic is None:

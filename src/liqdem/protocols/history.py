@@ -217,7 +217,7 @@ def save_partial(out, sim, rec: Recorder, state: dict, seed: int) -> bool:
                       stacklevel=2)
         return False
     finally:
-        sim.wall.io += time.perf_counter() - t0
+        sim.timings.io += time.perf_counter() - t0
     return True
 
 

@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..campaign import done_values, liquefied_n_l
+from ..campaign import done_values
 from ..claims.criteria import N_L_BAND
 from ..claims.responses import LETTER, PAPER_RESPONSE, RESPONSES, response_names
 from ..paper import LIQUEFACTION_CYCLE, SAMPLES, TABLE1
@@ -251,6 +251,10 @@ def size_offsets(quick, paper, phi0: float, var: str = "void_ratio_before_shear"
             continue
         out[s] = seed_mean(done_values(q.sel(seed=common), s, var)) - seed_mean(done_values(p.sel(seed=common), s, var))
     return out
+
+
+PHI0_RANGE = (0.2, 0.62)
+"""φ0 a calibration may pick: the knob's supported range (:mod:`liqdem.knobs`)."""
 
 
 def linear(x: float, xs, ys) -> float:
