@@ -1,6 +1,7 @@
 import os
 
 os.environ.setdefault("MPLBACKEND", "Agg")
+os.environ.setdefault("LIQDEM_ALLOW_DIRTY", "1")   # the tests' campaigns run on working trees (one test unsets it)
 
 import liqdem  # noqa: E402,F401  (sets numba's cache folder and threading layer before numba is configured)
 

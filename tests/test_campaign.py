@@ -352,3 +352,24 @@ def test_combine_leaves_out_loudly_a_case_of_another_configuration(tmp_path):
     assert validate_file(r["dataset"]) == []
     ok = xr.load_dataset(run_campaign(spec, workers=1, quiet=True, combine_only=True)["dataset"])
     assert np.all(ok["status"].values == 0) and "cases_of_another_configuration" not in ok.attrs
+
+
+def test_a_campaign_from_a_checkout_with_uncommitted_changes_is_refused_unless_allowed(tmp_path, monkeypatch):
+    """Files must say which code made them: a dirty checkout is refused, or with --allow-dirty its diff is kept
+    beside the results and named (by its SHA-256) in them."""
+    from liqdem import ncio
+    from liqdem.api import RunRefused
+    monkeypatch.delenv("LIQDEM_ALLOW_DIRTY", raising=False)
+    monkeypatch.setattr(ncio, "git_commit", lambda where=None: "0123abcd-dirty")
+    monkeypatch.setattr(ncio, "source_diff", lambda: "diff --git a/x b/x\n+changed\n")
+    spec = tmp_path / "c.yaml"
+    spec.write_text("name: a\nout: out\ngrid:\n  test: [UC1]\n  seed: [1]\n  scale: [ci]\n"
+                    "overrides:\n  n_particles: 100\n  axial_strain_max: 0.001\n")
+    with pytest.raises(RunRefused, match="uncommitted changes .*--allow-dirty"):
+        run_campaign(spec, workers=1, quiet=True)
+    assert main(["campaign", str(spec), "--quiet", "--combine-only"]) == 2
+    r = run_campaign(spec, workers=1, quiet=True, combine_only=True, allow_dirty=True)
+    sha = ncio.source_diff_sha256()
+    kept = tmp_path / "out" / f"source-{sha}.diff"
+    assert kept.read_text() == "diff --git a/x b/x\n+changed\n"
+    assert xr.load_dataset(r["dataset"]).attrs["git_diff_sha256"] == sha

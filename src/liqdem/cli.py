@@ -183,6 +183,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--workers", type=int, default=2, metavar="N",
                    help="worker processes of the LocalCluster, one thread each (default: 2)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.add_argument("--allow-dirty", action="store_true",
+                   help="run although liqdem's checkout has uncommitted changes (refused otherwise: the files "
+                        "must say which code made them); the diff is kept as OUT/source-<sha>.diff and every "
+                        "file names it in its git_diff_sha256 attribute")
     p.add_argument("--combine-only", action="store_true",
                    help="run nothing: write OUT/<name>.nc from the cases finished so far (the others marked "
                         "missing), e.g. to use part of a campaign that another session will finish")
@@ -415,7 +419,7 @@ def _cmd_campaign(args):
     if isinstance(args.workers, bool) or not 1 <= args.workers <= 1024:
         raise ParameterError(f"--workers = {args.workers} must be an integer in [1, 1024]")
     r = run_campaign(args.spec, scheduler=args.scheduler, workers=args.workers, quiet=args.quiet,
-                     combine_only=args.combine_only, only=args.only)
+                     combine_only=args.combine_only, only=args.only, allow_dirty=args.allow_dirty)
     print(f"campaign: {r['total']} cases, {r['run']} run, {r['skipped']} skipped (done before), "
           f"{r['failed']} failed" + (f", {r['failed_before']} failed before" if r.get("failed_before") else "")
           + (f", {r['missing']} not run yet" if r["missing"] else "") + f" -> {r['dataset']}")

@@ -14,6 +14,7 @@ import contextlib
 import ctypes
 import errno
 import functools
+import hashlib
 import os
 import platform
 import re
@@ -64,6 +65,28 @@ def _git_commit(where: str) -> str:
 git_commit()  # at import, i.e. when the process starts: the code that runs is the code of this commit
 
 
+@functools.lru_cache(maxsize=None)
+def source_diff() -> str:
+    """The uncommitted changes of liqdem's checkout, as ``git diff HEAD`` followed by the untracked files'
+    names (``git status --porcelain``), "" for a clean or unknown checkout.  Read once per process, with
+    :func:`git_commit`."""
+    if not git_commit().endswith("-dirty"):
+        return ""
+    where = str(Path(__file__).resolve().parent)
+    try:
+        run = (lambda *a: subprocess.run(["git", "-C", where, *a], check=True, timeout=60, capture_output=True,
+                                         text=True).stdout)
+        return run("diff", "HEAD") + "\n# git status --porcelain\n" + run("status", "--porcelain")
+    except (OSError, subprocess.SubprocessError):
+        return ""
+
+
+def source_diff_sha256() -> str:
+    """SHA-256 of :func:`source_diff` (first 16 hex digits), "" for a clean checkout."""
+    d = source_diff()
+    return hashlib.sha256(d.encode()).hexdigest()[:16] if d else ""
+
+
 def provenance() -> dict[str, str]:
     """Provenance attributes of a file written now by this liqdem.
 
@@ -71,13 +94,16 @@ def provenance() -> dict[str, str]:
     :func:`git_commit`), ``created`` (UTC, ISO 8601, whole seconds) and ``compute_target``
     (:func:`compute_target`).
     """
-    return {
+    out = {
         "schema_version": SCHEMA_VERSION,
         "liqdem_version": __version__,
         "git_commit": git_commit(),
         "created": datetime.now(timezone.utc).isoformat(timespec="seconds"),
         "compute_target": compute_target(),
     }
+    if source_diff_sha256():         # a dirty checkout: which changes (the campaign keeps the diff itself)
+        out["git_diff_sha256"] = source_diff_sha256()
+    return out
 
 
 def blas_core() -> str:

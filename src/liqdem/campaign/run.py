@@ -156,13 +156,37 @@ def _dask(scheduler, workers):
             cluster.close()
 
 
+ALLOW_DIRTY_ENV = "LIQDEM_ALLOW_DIRTY"
+"""Set to 1, the environment's ``allow_dirty`` (the test suite sets it: tests run on working trees)."""
+
+
+def source_check(out: Path, allow_dirty: bool) -> str | None:
+    """Refuse (:class:`~liqdem.api.RunRefused`) to run a campaign from a checkout with uncommitted changes unless
+    ``allow_dirty``; then keep them as ``OUT/source-<sha>.diff`` (what every file's ``git_diff_sha256`` names)
+    and return that file's name.  None for a clean checkout (or one git cannot read)."""
+    from ..api import RunRefused
+    from ..ncio import git_commit, source_diff, source_diff_sha256
+    if not git_commit().endswith("-dirty"):
+        return None
+    if not (allow_dirty or os.environ.get(ALLOW_DIRTY_ENV) == "1"):
+        raise RunRefused(f"liqdem's checkout has uncommitted changes ({git_commit()}): a campaign's files must say "
+                         "which code made them, so commit first, or pass --allow-dirty, which keeps the diff in "
+                         "OUT/source-<sha>.diff")
+    name = f"source-{source_diff_sha256()}.diff"
+    if not (out / name).is_file():
+        _write_text(out / name, source_diff())
+    return name
+
+
 def run_campaign(spec: CampaignSpec | str | os.PathLike, *, scheduler: str | None = None, workers: int = 2,
-                 quiet: bool = False, combine_only: bool = False, only=None) -> dict:
+                 quiet: bool = False, combine_only: bool = False, only=None, allow_dirty: bool = False) -> dict:
     """Run (or resume) a campaign and write the combined Dataset.
 
     ``combine_only``: run nothing, only combine the cases finished so far (those listed in failures.json
     get status "failed", the others "missing"), e.g. to use part of a long campaign while the rest
     waits for another session.
+    ``allow_dirty``: run from a checkout with uncommitted changes (:func:`source_check`; refused otherwise,
+    combining included).
     ``only``: run only the grid points in this selection (``["test=UC3", "seed=1,2"]`` or
     {name: values}, see :func:`parse_selection`); the others are kept as they are (finished ones in the
     combined file, failures of an earlier run in failures.json) or count as missing.
@@ -184,6 +208,7 @@ def run_campaign(spec: CampaignSpec | str | os.PathLike, *, scheduler: str | Non
     (out / "cases").mkdir(parents=True, exist_ok=True)
     from ..api import output_lock
     with output_lock(out / CAMPAIGN_LOCK):      # a second campaign on this folder is refused at once
+        source_check(out, allow_dirty)
         return _run_locked(spec, out, scheduler=scheduler, workers=workers, quiet=quiet,
                            combine_only=combine_only, only=only)
 
@@ -293,6 +318,12 @@ def _earlier_failures(out: Path, keys: set) -> list[dict]:
         return [x for x in json.loads(f.read_text()) if x.get("key") in keys]
     except (ValueError, AttributeError):
         return []
+
+
+def _write_text(path: Path, text: str):
+    tmp = path.with_name(f".{path.name}.tmp{os.getpid()}")
+    tmp.write_text(text)
+    os.replace(tmp, path)
 
 
 def _write_json(path: Path, obj):
