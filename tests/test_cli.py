@@ -8,6 +8,7 @@ import pytest
 import liqdem.api
 from liqdem import cli
 from liqdem.cli import main
+from liqdem.params import ParameterError
 
 
 def test_help_explains_every_option(capsys):
@@ -30,7 +31,9 @@ def test_help_takes_defaults_and_choices_from_the_declarations(capsys, monkeypat
     with pytest.raises(SystemExit):
         main(["run", "--help"])
     out = " ".join(capsys.readouterr().out.split())
-    assert "kPa (default: 250)" in out and "(UC1-cyclic), in [0.1, 10000.0] kPa (default: 45)" in out
+    assert "kPa (default: 250)" in out
+    assert "(UC1-cyclic), in [0.1, 10000.0] kPa (default: 2 CSR p'0: 45 at the paper's p'0)" in out
+    assert "(default: the paper's 0.09, whatever --p0)" in out          # 45 kPa / (2 x 250 kPa)
     assert "{" + ",".join(LEVER_ARMS) + "}" in out and "(default: contact_radius)" in out
     assert "(UC1-cyclic), an integer in [1, 100000] cycles (default: 30)" in out
 
@@ -153,3 +156,23 @@ def test_ctrl_c_says_how_each_command_goes_on(command, argv, says, tmp_path, mon
     assert cli.main([a.format(d=tmp_path) for a in argv]) == 130
     err = capsys.readouterr().err.strip().splitlines()
     assert err[-1] == f"liqdem: {cli.INTERRUPTED[command]}" and says in err[-1]
+
+
+def test_a_cyclic_test_at_another_p0_keeps_the_papers_csr_and_says_so(tmp_path, capsys):
+    """`run UC1-cyclic --p0 200` used to keep q_amp = 60 kPa, halving the CSR silently: the amplitude now follows
+    p'0 at the paper's CSR unless --q-amp or --csr says otherwise, and the run prints which one it uses."""
+    from liqdem import presets
+    assert presets.case("UC1-cyclic", "ci", 1, p0=200e3).cyclic.q_amplitude == 120e3
+    assert presets.case("UC1-cyclic", "ci", 1).cyclic.q_amplitude == presets.TABLE1.q_amplitude
+    assert presets.case("UC1-cyclic", "ci", 1, p0=200e3, csr=0.25).cyclic.q_amplitude == 100e3
+    assert presets.case("UC1-cyclic", "ci", 1, p0=200e3, q_amp=60e3).cyclic.q_amplitude == 60e3
+    with pytest.raises(ParameterError, match="give one of them"):
+        presets.case("UC1-cyclic", "ci", 1, q_amp=60e3, csr=0.3)
+    with pytest.raises(ParameterError, match="--csr"):
+        from liqdem.knobs import check_user, get
+        check_user(get("csr"), 6.0, "--csr")
+    # the run names the amplitude and the CSR before it starts (a refused strain option stops it there)
+    assert main(["run", "UC1-cyclic", "--scale", "ci", "--p0", "200", "--csr", "0.25", "--max-cycles", "1",
+                 "--n-particles", "100", "--out", str(tmp_path), "--quiet"]) == 0
+    err = capsys.readouterr().err
+    assert "q_amp = 100 kPa, CSR = 0.25 at p'0 = 200 kPa (--csr)" in err

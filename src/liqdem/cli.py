@@ -81,7 +81,7 @@ PREPARATION_KNOBS = ("scale", "seed", "n_particles", "mu_prep", "mu_prep_source"
                      "rolling_radius", "dt_fraction", "preparation_inertial_number", "stage_timing",
                      "rolling_limit_scale")
 """The knobs (liqdem.knobs) of ``liqdem prepare`` and ``liqdem run``."""
-TEST_KNOBS = ("q_amp", "max_cycles", "cyclic_inertial_number", "axial_strain_max", "monotonic_inertial_number")
+TEST_KNOBS = ("q_amp", "csr", "max_cycles", "cyclic_inertial_number", "axial_strain_max", "monotonic_inertial_number")
 """The knobs of the test itself, ``liqdem run`` only."""
 
 
@@ -121,7 +121,9 @@ def _common(p):
 
 
 def _run_options(p):
-    texts = {"q_amp": (f"{paper.TABLE1.q_amplitude / 1e3:g}", "UC1-cyclic"),
+    texts = {"q_amp": (f"2 CSR p'0: {paper.TABLE1.q_amplitude / 1e3:g} at the paper's p'0", "UC1-cyclic"),
+             "csr": (f"the paper's {paper.TABLE1.q_amplitude / (2 * paper.TABLE1.p0):g}, whatever --p0",
+                     "UC1-cyclic"),
              "max_cycles": (f"{default(CyclicConfig, 'max_cycles')}", "UC1-cyclic"),
              "cyclic_inertial_number": (f"{default(CyclicConfig, 'inertial_number'):g}", "UC1-cyclic"),
              "axial_strain_max": (f"{default(MonotonicConfig, 'axial_strain_max'):g}", "monotonic tests"),
@@ -240,8 +242,15 @@ def _preflight(args):
         api.THREADS = args.threads
 
 
-def _notes(args):
+def _notes(args, cases=None):
     """What the accepted options mean where it is not obvious (printed once every check has passed)."""
+    for t, c in (cases or {}).items():
+        if c.cyclic is not None:
+            a, p0 = c.cyclic.q_amplitude, c.preparation.p_high
+            how = ("--q-amp" if getattr(args, "q_amp", None) is not None else
+                   "--csr" if getattr(args, "csr", None) is not None else "the paper's CSR, the default")
+            print(f"note: {t}: q_amp = {a / 1e3:g} kPa, CSR = {a / (2 * p0):.3g} at p'0 = {p0 / 1e3:g} kPa ({how})",
+                  file=sys.stderr)
     if getattr(args, "mu_prep", None) == 0:
         print("note: --mu-prep 0 makes the compression to 20 kPa frictionless: the densest sample of this "
               "preparation", file=sys.stderr)
@@ -344,7 +353,7 @@ def _cmd_run(args):
     for t, c in cases.items():
         if args.resume and not _up_to_date(args.out / f"{t}.nc", c):
             api.check_resume(c, args.out)  # every checkpoint belongs to the run asked for, before any runs
-    _notes(args)
+    _notes(args, cases)
     for t, c in cases.items():
         out = args.out / f"{t}.nc"
         ckpt = checkpoint_paths(out)[0]

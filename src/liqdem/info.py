@@ -30,6 +30,10 @@ def _history(ds):
            f"void ratio before shear {s['void_ratio_before_shear']:.4f}",
            f"peak q {s['q_peak'] / 1e3:.2f} kPa, min q after peak {s['q_min_after_peak'] / 1e3:.2f} kPa, "
            f"final p' {s['p_final'] / 1e3:.2f} kPa, final axial strain {s['axial_strain_final']:.4f}"]
+    if a.get("protocol") == "cyclic" and "q_amplitude" in a:
+        p0 = float(a.get("p0", 1e5))
+        out.append(f"cyclic amplitude q_amp {float(a['q_amplitude']) / 1e3:g} kPa: CSR = q_amp/(2 p'0) = "
+                   f"{float(a['q_amplitude']) / (2 * p0):.3g} at p'0 = {p0 / 1e3:g} kPa")
     if "initial_liquefaction_cycle" in s and int(a.get("q_amplitude_reached", 1)):
         n = s["initial_liquefaction_cycle"]
         out.append(f"cycles {s['cycles']}, " + (f"initial liquefaction in cycle {n}" if n > 0 else "no liquefaction")

@@ -106,6 +106,10 @@ KNOBS: tuple[Knob, ...] = (
          scale=1e3, unit="kPa", tests=CYCLIC, supported=(1e2, 1e7),
          why="below 0.1 kPa (CSR 5e-4 at 100 kPa) the servo's target is within the noise of q; the amplitude "
              "is also at most 10 p'0 (checked with p'0)"),
+    Knob("csr", spec("1", "Cyclic stress ratio CSR = q_amp/(2 p'0): the amplitude follows p'0; give it or q_amp, "
+                          "not both.", gt=0.0, le=5.0),
+         flag="--csr", campaign="csr", tests=CYCLIC, supported=(5e-4, 5.0),
+         why="the amplitude is at most 10 p'0 (no sample carries more) and at least 0.1 kPa at 100 kPa"),
     Knob("mu_prep", _declared(PreparationConfig, "mu_prep"), flag="--mu-prep", campaign="mu_prep", grid=True,
          supported=(0.0, TABLE1.friction),
          why="the friction during the compression to 20 kPa is lowered below the test's 0.32 to make the "

@@ -93,6 +93,16 @@ def material(lever_arm: str = ROLLING_LEVER_ARM, rolling_coefficient: float | No
     return Material(rolling=rr)
 
 
+def cyclic_amplitude(p0: float, q_amp: float | None = None, csr: float | None = None) -> float:
+    """The cyclic deviator amplitude (Pa) at p'0 = ``p0`` (Pa): ``q_amp`` if given, else 2·``csr``·p'0, else the
+    paper's CSR at this p'0 (Table 1's 60 kPa scaled by p'0 / 100 kPa: 60 kPa exactly at the paper's p'0)."""
+    if q_amp is not None:
+        return q_amp
+    if csr is not None:
+        return 2.0 * csr * p0
+    return TABLE1.q_amplitude * (p0 / TABLE1.p0)
+
+
 def integration() -> Integration:
     """Table 1's damping, the default time step and neighbour search."""
     return Integration()
@@ -129,7 +139,7 @@ def case(test_id: str, scale: str = "quick", seed: int = 1, *, p0: float | None 
          rearrangement: str | None = None, rest_speed_ratio: float | None = None,
          monotonic_inertial_number: float | None = None,
          preparation_inertial_number: float | None = None, stage_timing: str | None = None,
-         rolling_limit_scale: float | None = None) -> Case:
+         rolling_limit_scale: float | None = None, csr: float | None = None) -> Case:
     """The configuration of one test with the user's overrides (SI units: p0 and q_amp in Pa).
 
     ``mu_prep_source`` picks the preparation: ``"calibrated"`` – the μ_prep of the calibration record
@@ -141,6 +151,8 @@ def case(test_id: str, scale: str = "quick", seed: int = 1, *, p0: float | None 
     ``cyclic_inertial_number`` replaces UC1-cyclic's cap on the inertial number (for the rate check);
     ``dt_fraction`` the time step's fraction of the stable step (for the time-step convergence check);
     ``rolling_radius`` the radius convention of the rolling stiffness (:data:`~liqdem.params.ROLLING_RADII`);
+    ``q_amp`` (Pa) or ``csr`` (CSR = q_amp/(2 p'0)) the cyclic amplitude, by default the paper's CSR 0.3 at any
+    p'0 (:func:`cyclic_amplitude`);
     ``rolling_limit_scale`` the factor s on the rolling limit of the reading (M_max = s·L_r·F_n);
     ``stage_timing`` how the preparation's step counts are read (physical time by default, or literal steps);
     ``rearrangement`` and ``rest_speed_ratio`` how the friction-free rearrangement ends
@@ -200,15 +212,17 @@ def case(test_id: str, scale: str = "quick", seed: int = 1, *, p0: float | None 
     if p0 is not None:
         prep = prep.replace(p_high=p0, p_low=min(prep.p_low, p0))
     mono = cyc = None
+    if q_amp is not None and csr is not None:
+        raise ParameterError(f"q_amp = {q_amp / 1e3:g} kPa and csr = {csr:g}: give one of them (CSR = q_amp / (2 p'0))")
     if test_id == "UC1-cyclic":
-        cyc = CyclicConfig() if q_amp is None else CyclicConfig(q_amplitude=q_amp)
+        cyc = CyclicConfig(q_amplitude=cyclic_amplitude(prep.p_high, q_amp, csr))
         if max_cycles is not None:
             cyc = cyc.replace(max_cycles=max_cycles)
         if cyclic_inertial_number is not None:
             cyc = cyc.replace(inertial_number=cyclic_inertial_number)
     else:
-        if q_amp is not None or max_cycles is not None or cyclic_inertial_number is not None:
-            raise ParameterError("q_amp, max_cycles and cyclic_inertial_number apply to UC1-cyclic only")
+        if q_amp is not None or csr is not None or max_cycles is not None or cyclic_inertial_number is not None:
+            raise ParameterError("q_amp, csr, max_cycles and cyclic_inertial_number apply to UC1-cyclic only")
         mono = MonotonicConfig(p_liquefied=1e3 * prep.p_high / TABLE1.p0)  # 1 % of p'0: 1 kPa at 100 kPa
         if monotonic_inertial_number is not None:
             mono = mono.replace(inertial_number=monotonic_inertial_number)
