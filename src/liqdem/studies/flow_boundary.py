@@ -1,0 +1,147 @@
+"""The flow boundary of a material and the μ_prep that gives a sample a target void ratio, as the rule of
+``book/campaigns/rolling_scale.md`` states them.
+
+The flow boundary e_b is the void ratio at which half the samples flow: the 50 % point of
+P(flow | e) = 1 / (1 + exp(−(e − e_b)/w)), fitted by maximum likelihood over cases (e, flowed).  Where the
+flowing and the non-flowing cases do not overlap in e the likelihood grows without bound as w → 0; then
+e_b is the middle of the gap between the loosest non-flowing and the densest flowing case, and w = 0.
+A boundary outside the sampled range, or a set where all or none flow, is "beyond the sweep" on one side.
+
+Inputs are plain arrays (one value per case); :func:`map_rows` reads them from a combined campaign file
+(kind ``campaign``) with the dimensions seed × mu_prep × rolling_limit_scale (``rolling_scale_map.yaml``).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+FLOWS = "flows"
+"""The response name (:data:`liqdem.claims.responses.RESPONSES`) that counts as flow."""
+
+
+@dataclass(frozen=True)
+class Boundary:
+    """A fitted flow boundary: ``e_b`` (void ratio, NaN when beyond the sweep), the width ``w`` of the
+    logistic (0 where the cases separate), ``side`` ("" inside the sweep; "below" when every case flows or
+    the 50 % point lies below the densest case, "above" when none flows or it lies above the loosest,
+    "reversed" when the denser cases flow more often: no boundary of this shape), and
+    the number of cases ``n`` and of flowing cases ``n_flow``."""
+
+    e_b: float
+    w: float
+    side: str
+    n: int
+    n_flow: int
+
+    @property
+    def inside(self) -> bool:
+        return self.side == ""
+
+
+def fit(e, flowed) -> Boundary:
+    """The flow boundary of cases with void ratios ``e`` (n,) and outcomes ``flowed`` (n,) bool; NaN values
+    of e are left out."""
+    e = np.asarray(e, float)
+    y = np.asarray(flowed, bool)
+    keep = np.isfinite(e)
+    e, y = e[keep], y[keep].astype(float)
+    n, k = int(e.size), int(y.sum())
+    if n == 0 or k == 0:
+        return Boundary(math.nan, math.nan, "above", n, k)
+    if k == n:
+        return Boundary(math.nan, math.nan, "below", n, k)
+    loosest_still, densest_flowing = float(e[y == 0].max()), float(e[y == 1].min())
+    if loosest_still < densest_flowing:                      # separated: no finite maximum of the likelihood
+        return Boundary(0.5 * (loosest_still + densest_flowing), 0.0, "", n, k)
+    # overlap: logistic regression P = σ(a + b·z) on the standardised z = (e − mean)/sd, Newton's method on the
+    # exact gradient and Hessian (the log-likelihood is concave), each step halved until it does not decrease
+    mean, sd = float(e.mean()), float(e.std()) or 1.0
+    z = (e - mean) / sd
+    X = np.column_stack([np.ones_like(z), z])
+    beta = np.zeros(2)
+
+    def nll(b):
+        t = X @ b
+        return float(np.sum(np.logaddexp(0.0, t) - y * t))
+
+    for _ in range(100):
+        p = 1.0 / (1.0 + np.exp(-(X @ beta)))
+        grad = X.T @ (p - y)
+        hess = (X * (p * (1.0 - p))[:, None]).T @ X
+        step = np.linalg.solve(hess + 1e-12 * np.eye(2), grad)
+        t, f0 = 1.0, nll(beta)
+        while t > 1e-10 and nll(beta - t * step) > f0:
+            t *= 0.5
+        beta = beta - t * step
+        if np.max(np.abs(t * step)) < 1e-12:
+            break
+    x = (mean - sd * beta[0] / beta[1], sd / beta[1]) if beta[1] > 0 else (math.nan, math.nan)
+    e_b, w = float(x[0]), float(x[1])
+    if not math.isfinite(e_b):              # flowing more often at the denser end: no boundary of this shape
+        return Boundary(math.nan, math.nan, "reversed", n, k)
+    side = "below" if e_b < e.min() else "above" if e_b > e.max() else ""
+    return Boundary(e_b if side == "" else math.nan, w, side, n, k)
+
+
+def mu_prep_for(mu, e_mean, target: float) -> float:
+    """The μ_prep at which the seed-mean void ratio ``e_mean`` (one value per ``mu``, NaN where not done)
+    equals ``target``, by linear interpolation between the two bracketing μ_prep values; NaN if the target lies
+    outside the values (the rule does not extrapolate)."""
+    mu = np.asarray(mu, float)
+    e = np.asarray(e_mean, float)
+    keep = np.isfinite(e)
+    mu, e = mu[keep], e[keep]
+    order = np.argsort(mu)
+    mu, e = mu[order], e[order]
+    for a in range(len(mu) - 1):
+        lo, hi = sorted((e[a], e[a + 1]))
+        if lo <= target <= hi and e[a] != e[a + 1]:
+            return float(mu[a] + (target - e[a]) * (mu[a + 1] - mu[a]) / (e[a + 1] - e[a]))
+    return math.nan
+
+
+def map_rows(ds, interior: str = "void_ratio_interior_2d50") -> list[dict]:
+    """One row per rolling-limit scale s of a map file (``rolling_scale_map.yaml``'s combined Dataset): ``s``,
+    the boundary in the exact-volume interior e (``interior``) and in the global e, and per μ_prep the
+    seed-mean global and interior e and the number of seeds done and flowing.  Cases not done are left out."""
+    from ..claims.responses import RESPONSES
+    d = ds.sel(test="UC3", scale=ds["scale"].values[0]) if "test" in ds.dims else ds
+    code = RESPONSES.index(FLOWS)
+    out = []
+    for s in d["rolling_limit_scale"].values:
+        r = d.sel(rolling_limit_scale=s)
+        done = r["status"].values == 0
+        flowed = (r["response"].values == code) & done
+        e_g = np.where(done, r["void_ratio_before_shear"].values, np.nan)
+        e_i = np.where(done, r[interior].values, np.nan)
+        mus = [float(m) for m in r["mu_prep"].values]
+        axis = list(r["status"].dims).index("mu_prep")
+        per = []
+        for j, m in enumerate(mus):
+            take = (lambda a: np.take(a, j, axis=axis))
+            per.append({"mu_prep": m, "e": float(np.nanmean(take(e_g))) if np.isfinite(take(e_g)).any() else math.nan,
+                        "e_interior": (float(np.nanmean(take(e_i))) if np.isfinite(take(e_i)).any() else math.nan),
+                        "done": int(take(done).sum()), "flowed": int(take(flowed).sum())})
+        out.append({"s": float(s), "interior": fit(e_i[done], flowed[done]), "global": fit(e_g[done], flowed[done]),
+                    "per_mu_prep": per})
+    return out
+
+
+def pick_scale(rows: list[dict], band: tuple[float, float]) -> dict:
+    """The rule's s*: where the interior boundary e_b(s), linear in log s between the map's values, equals the
+    middle of ``band`` (e_UC2,int, e_UC3,int).  Returns ``{"s": s* or NaN, "middle", "why"}``; NaN with the
+    reason when every s has its boundary on one side of the middle or beyond the sweep."""
+    middle = 0.5 * (band[0] + band[1])
+    pts = sorted((r["s"], r["interior"].e_b) for r in rows if r["interior"].inside)
+    for (s0, e0), (s1, e1) in zip(pts, pts[1:]):
+        if (e0 - middle) * (e1 - middle) <= 0 and e0 != e1:
+            t = (middle - e0) / (e1 - e0)
+            return {"s": float(math.exp(math.log(s0) + t * (math.log(s1) - math.log(s0)))), "middle": middle,
+                    "why": f"e_b crosses {middle:.4f} between s = {s0:g} and {s1:g}"}
+    sides = sorted({("above" if r["interior"].e_b > middle else "below") if r["interior"].inside else
+                    r["interior"].side for r in rows})
+    return {"s": math.nan, "middle": middle,
+            "why": f"no crossing of {middle:.4f}: the boundaries lie {' / '.join(sides) or 'nowhere'} of it"}

@@ -1,0 +1,76 @@
+"""The flow boundary fit and the μ_prep interpolation of the rolling-scale rule (book/campaigns/rolling_scale.md)."""
+
+import math
+
+import numpy as np
+import pytest
+
+from liqdem.studies.flow_boundary import fit, mu_prep_for, pick_scale
+
+
+def test_the_fit_recovers_the_boundary_and_width_of_a_known_logistic():
+    rng = np.random.default_rng(4)
+    e = rng.uniform(0.70, 0.80, 4000)
+    p = 1.0 / (1.0 + np.exp(-(e - 0.745) / 0.006))
+    b = fit(e, rng.uniform(size=e.size) < p)
+    assert b.inside and b.e_b == pytest.approx(0.745, abs=1e-3) and b.w == pytest.approx(0.006, rel=0.15)
+
+
+def test_separated_cases_give_the_middle_of_the_gap():
+    b = fit([0.72, 0.73, 0.74, 0.76, 0.78], [False, False, False, True, True])
+    assert (b.e_b, b.w, b.side, b.n, b.n_flow) == (pytest.approx(0.75), 0.0, "", 5, 2)
+
+
+def test_all_or_none_flowing_is_beyond_the_sweep_on_its_side():
+    assert fit([0.7, 0.8], [True, True]).side == "below" and math.isnan(fit([0.7, 0.8], [True, True]).e_b)
+    assert fit([0.7, 0.8], [False, False]).side == "above"
+    assert fit([np.nan, 0.75, 0.76], [True, False, True]).n == 2          # NaN e left out
+
+
+def test_mu_prep_is_interpolated_between_its_bracket_and_never_extrapolated():
+    mu, e = [0.16, 0.21, 0.26, 0.31], [0.78, 0.80, 0.82, 0.84]
+    assert mu_prep_for(mu, e, 0.81) == pytest.approx(0.235)
+    assert mu_prep_for(mu, e, 0.80) == pytest.approx(0.21)
+    assert math.isnan(mu_prep_for(mu, e, 0.85)) and math.isnan(mu_prep_for(mu, e, 0.77))
+    assert mu_prep_for([0.31, 0.16, 0.21], [0.84, 0.78, np.nan], 0.81) == pytest.approx(0.235)   # order, NaN
+
+
+def test_the_scale_is_where_the_boundary_crosses_the_middle_of_the_band_in_log_s():
+    from liqdem.studies.flow_boundary import Boundary
+    rows = [{"s": s, "interior": Boundary(e, 0.0, "", 12, 6)} for s, e in ((0.25, 0.73), (1.0, 0.75))]
+    got = pick_scale(rows, (0.726, 0.734))        # middle 0.730: at s = 0.25
+    assert got["s"] == pytest.approx(0.25)
+    got = pick_scale(rows, (0.738, 0.742))        # middle 0.740: halfway in log s: sqrt(0.25 * 1.0)
+    assert got["s"] == pytest.approx(0.5)
+    none = pick_scale(rows, (0.76, 0.77))
+    assert math.isnan(none["s"]) and "below" in none["why"]
+
+
+def test_denser_cases_flowing_more_often_have_no_boundary():
+    b = fit([0.70, 0.71, 0.72, 0.73, 0.74, 0.75], [True, True, False, True, False, False])
+    assert b.side == "reversed" and math.isnan(b.e_b)
+
+
+def test_map_rows_read_a_campaign_file_per_scale():
+    import xarray as xr
+    from liqdem.claims.responses import RESPONSES
+    from liqdem.studies.flow_boundary import map_rows
+    seeds, mus, scales = [1, 2], [0.16, 0.26], [0.25, 1.0]
+    shape = (1, 2, 1, 2, 2)
+    e = np.array([[0.78, 0.82], [0.79, 0.83]])[None, :, None, :, None].repeat(2, axis=4)
+    flows, dil = RESPONSES.index("flows"), RESPONSES.index("dilates")
+    resp = np.full(shape, dil, np.int8)
+    resp[0, :, 0, 1, :] = flows                       # the looser μ_prep flows at both s
+    status = np.zeros(shape, np.int8)
+    status[0, 1, 0, 0, 1] = 2                          # one case not done
+    dims = ("test", "seed", "scale", "mu_prep", "rolling_limit_scale")
+    ds = xr.Dataset({"void_ratio_before_shear": (dims, e), "void_ratio_interior_2d50": (dims, e - 0.06),
+                     "response": (dims, resp), "status": (dims, status)},
+                    coords={"test": ["UC3"], "seed": seeds, "scale": ["quick"], "mu_prep": mus,
+                            "rolling_limit_scale": scales})
+    rows = map_rows(ds)
+    assert [r["s"] for r in rows] == scales
+    assert rows[0]["interior"].e_b == pytest.approx(0.5 * (0.73 + 0.76)) and rows[0]["interior"].n == 4
+    assert rows[1]["interior"].n == 3 and rows[1]["per_mu_prep"][0]["done"] == 1
+    assert rows[0]["per_mu_prep"][1] == {"mu_prep": 0.26, "e": pytest.approx(0.825),
+                                         "e_interior": pytest.approx(0.765), "done": 2, "flowed": 2}
