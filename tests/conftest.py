@@ -86,3 +86,14 @@ class _Prepares(Exception):
 
 def _refuse(*_):
     raise _Prepares
+
+
+SLOW_FIXTURES = ("claims_dir", "claims_data", "claims_results", "ci_dir")
+"""Fixtures that run a whole data set (``liqdem run all``: minutes at ci scale, ten at quick): a test that uses
+one is a long simulation, marked ``slow`` here so that ``-m "not slow"`` leaves it out."""
+
+
+def pytest_collection_modifyitems(config, items):
+    for item in items:
+        if set(getattr(item, "fixturenames", ())) & set(SLOW_FIXTURES):
+            item.add_marker(pytest.mark.slow)

@@ -36,6 +36,7 @@ def campaigns(tmp_path_factory):
     return d
 
 
+@pytest.mark.slow
 def test_robustness_file(campaigns, tmp_path):
     ds = ensemble.robustness(campaigns / "robustness.yaml")
     assert list(ds["seed"].values) == [1, 2] and list(ds["test"].values) == ["UC1", "UC2", "UC3"]

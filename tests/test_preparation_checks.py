@@ -1,6 +1,7 @@
 """liqdem.studies.preparation_checks: its jobs prepare real samples and its table is a valid ensemble file."""
 
 import numpy as np
+import pytest
 import xarray as xr
 
 from liqdem.studies import preparation_checks as pc
@@ -45,6 +46,7 @@ def test_the_rate_factor_is_the_preparation_inertial_number_knob_and_slow_stages
         presets.case("UC1", "ci", 1, preparation_inertial_number=0.05)
 
 
+@pytest.mark.slow
 def test_jobs_run_on_the_campaign_runner_resume_and_their_table_validates(tmp_path):
     a = pc.Job("rate", "UC1", "walls", 1, "ci", "contact_radius", 0.5)
     b = pc.Job("rate", "UC1", "walls", 1, "ci", "contact_radius", 1.0)

@@ -117,6 +117,7 @@ def test_a_changed_checkpoint_is_refused_for_resume(small_sample, tmp_path):
         read_checkpoint(out)
 
 
+@pytest.mark.slow
 def test_prepare_never_replaces_what_is_not_its_sample(small_sample, tmp_path, capsys):
     c, src = small_sample
     base = ["prepare", "UC1", "--scale", "ci", "--n-particles", "120", "--quiet", "--out"]
@@ -175,6 +176,7 @@ def _interrupt_after_first_checkpoint(cmd, d, rng, env, k):
     return time.time() - t0, p.returncode, err
 
 
+@pytest.mark.slow
 def test_ctrl_c_at_random_moments_of_checkpointing_ends_the_run_within_seconds(small_sample, tmp_path):
     """SIGINT while a run checkpoints at every decision: the process ends by itself within a few seconds,
     says how to resume, and leaves no temporary file; the checkpoint it kept resumes."""
@@ -198,6 +200,7 @@ def test_ctrl_c_at_random_moments_of_checkpointing_ends_the_run_within_seconds(s
         assert r.returncode == 0 and validate_file(d / "UC1.nc") == [], r.stderr
 
 
+@pytest.mark.slow
 def test_ctrl_c_in_the_python_api_stops_at_a_decision_and_the_checkpoint_resumes(small_sample, tmp_path):
     """The same through ``api.run_case``, as a notebook's interrupt sends it: KeyboardInterrupt within
     seconds, no temporary file, and ``resume=True`` finishes from the checkpoint kept."""

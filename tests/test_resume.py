@@ -110,6 +110,7 @@ def test_restart_discards_the_checkpoint(killed_ci, tmp_path, capsys):
     assert not (d / "UC3.nc.ckpt.nc").exists()
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("kill_at_replace", [3, 4])
 def test_a_kill_inside_the_checkpoint_writes_leaves_a_resumable_state(tmp_path, monkeypatch, kill_at_replace):
     """A kill at the 3rd or 4th file replacement of the checkpoints (in the old two-file layout: before
@@ -139,6 +140,7 @@ def test_a_kill_inside_the_checkpoint_writes_leaves_a_resumable_state(tmp_path, 
     assert not list(out.glob("UC1.nc.*"))
 
 
+@pytest.mark.slow
 def test_stale_temporary_files_of_dead_processes_are_removed(tmp_path):
     dead = subprocess.Popen([sys.executable, "-c", "pass"])
     dead.wait()
@@ -174,6 +176,7 @@ def test_resume_of_an_up_to_date_result_says_it_is_done(tmp_path, ci_sample, cap
     assert (d / "UC3.nc").stat().st_mtime_ns == stamp
 
 
+@pytest.mark.slow
 def test_a_sample_of_another_preparation_is_kept_not_overwritten(tmp_path, monkeypatch):
     path = tmp_path / "UC1.sample.nc"
     api.prepare_case(_small("UC1", seed=3), path)

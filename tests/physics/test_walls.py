@@ -216,6 +216,7 @@ def test_controls_refuse_the_wrong_boundary(walled_sample):
         AxisControl.servo(1e5, gain=1.5)
 
 
+@pytest.mark.slow
 def test_walled_interior_against_a_periodic_sample_of_the_same_preparation():
     """The same preparation (UC1's μ_prep, cloud 0.45, 1000 particles, one seed) in walls and in a
     periodic cell: the walled box's global void ratio is raised by the loose wall zone; its interior

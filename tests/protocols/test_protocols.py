@@ -74,6 +74,7 @@ def test_protocol_writes_schema_valid_history(workdir, test):
         assert np.all(ds["double_amplitude_strain"].values > 0)
 
 
+@pytest.mark.slow
 def test_resume_after_kill_equals_uninterrupted(workdir, tmp_path):
     c = _case("UC1")
     full = api.run_case(c, workdir / "full", checkpoint_every_s=None)

@@ -43,6 +43,7 @@ def test_the_fixed_step_rearrangement_is_the_default_and_ignores_speed():
         _case(rest_speed_ratio=2.0)
 
 
+@pytest.mark.slow
 def test_a_prepare_only_campaign_records_the_void_ratios_and_resumes(tmp_path):
     from liqdem.campaign import run_campaign
     from liqdem.schema import validate_file
