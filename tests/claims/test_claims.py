@@ -20,6 +20,7 @@ from liqdem import claims
 
 pytestmark = pytest.mark.claims
 
+
 class ClaimNotReproduced(AssertionError):
     """A claim's outcome is not "reproduced"; the subclass names the outcome."""
 
@@ -32,31 +33,28 @@ class NotReproduced(ClaimNotReproduced):
     """Outcome "not reproduced" (or any outcome other than reproduced and partly)."""
 
 
-XFAIL_QUICK = {  # claim id -> (expected outcome's exception, why it is expected not to hold at quick scale)
-    "UC1-cyclic-ninth-cycle": NotReproduced,
-    "UC1-cyclic-liquefaction": Partly,
-    "UC2-force-trends": Partly,
-}
-"""The only list of expected failures: the outcome each is expected to have (the exception it raises)."""
-WHY = {
-    "UC1-cyclic-ninth-cycle":
+XFAIL_QUICK = {  # claim id -> (the outcome it is expected to have, why it is expected not to hold at quick scale)
+    "UC1-cyclic-ninth-cycle": ("not reproduced",
         "quick (N = 4000, walls, e = 0.787): initial liquefaction in cycle 15, six cycles after the paper's 9th "
         "(12-15 over seeds 1-5 of the robustness campaign): the dense sample resists cyclic loading longer than "
-        "the paper's",
-    "UC1-cyclic-liquefaction":
+        "the paper's"),
+    "UC1-cyclic-liquefaction": ("partly",
         "quick: initial liquefaction in cycle 15, but the double-amplitude strain grows from at most 2.8 % before "
         "it to at least 8.3 % from it on, a jump of 2.93 where the claim asks for 3 (partly in 4 of the robustness "
-        "campaign's 5 seeds)",
-    "UC2-force-trends":
+        "campaign's 5 seeds)"),
+    "UC2-force-trends": ("partly",
         "quick: before the quasi-steady state the mean falls (-1.73 mN) and the COV rises (+0.20) as in the paper, "
-        "and after it the mean rises (+2.06 mN), but the COV rises too (+0.025) where the paper's falls",
+        "and after it the mean rises (+2.06 mN), but the COV rises too (+0.025) where the paper's falls"),
 }
+"""The only list of expected failures (plain literals: the book's *How this book was checked* reads them)."""
+OUTCOME_ERRORS = {"partly": Partly, "not reproduced": NotReproduced}
 
 
 def _param(cid):
     if cid in XFAIL_QUICK:
-        return pytest.param(cid, id=cid, marks=pytest.mark.xfail(reason=WHY[cid], strict=True,
-                                                                 raises=XFAIL_QUICK[cid]))
+        outcome, why = XFAIL_QUICK[cid]
+        return pytest.param(cid, id=cid, marks=pytest.mark.xfail(reason=f"{outcome}: {why}", strict=True,
+                                                                 raises=OUTCOME_ERRORS[outcome]))
     return pytest.param(cid, id=cid)
 
 
@@ -70,7 +68,8 @@ def test_claim(claims_results, claim_id):
 def test_every_claim_is_evaluated(claims_results):
     """:func:`liqdem.claims.evaluate` decides every registered claim once; every xfail names one."""
     assert list(claims_results) == list(claims.ids())
-    assert set(XFAIL_QUICK) <= set(claims.ids()) and set(WHY) == set(XFAIL_QUICK)
+    assert set(XFAIL_QUICK) <= set(claims.ids())
+    assert all(outcome in OUTCOME_ERRORS for outcome, _ in XFAIL_QUICK.values())
 
 
 def test_evaluate_all_matches(claims_dir, claims_results):
