@@ -112,3 +112,36 @@ def test_pooled_responses_join_files_and_the_count_shift_scales_with_the_seeds()
     with pytest.raises(ValueError, match="seed 4"):
         other = size.assign_coords(seed=[4, 5, 6])                    # seed 4: dilates here, flows in camp
         dt_check.pooled_responses("UC3", [other.assign(response=other["response"] * 0), camp])
+
+
+def _one_test(test, seeds, factors, values, var):
+    """A campaign Dataset of one test: ``values`` (n_seeds, n_factors) of ``var`` (NaN: not done)."""
+    v = np.asarray(values, float)[None, :, None, :]
+    st = np.where(np.isfinite(v), 0, 2).astype(np.int8)
+    dims = ("test", "seed", "scale", "dt_fraction")
+    data = {var: (dims, v), "status": (dims, st)}
+    if test == "UC3":
+        data["response"] = (dims, np.where(np.isfinite(v), RESPONSES.index("flows"), -1).astype(np.int8))
+    else:
+        data["initial_liquefaction_cycle"] = (dims, np.full(v.shape, 12.0))
+    return xr.Dataset(data, coords={"test": [test], "seed": seeds, "scale": ["quick"], "dt_fraction": factors})
+
+
+def test_two_files_with_different_seed_sets_are_judged_each_on_its_own_seeds():
+    uc3 = _one_test("UC3", list(range(1, 6)), [0.05, 0.1, 0.2],
+                    [[0.80, 0.80, 0.81], [0.82, 0.82, 0.82], [0.81, 0.81, 0.81], [0.83, 0.83, 0.83],
+                     [0.80, 0.80, 0.80]], "void_ratio_before_shear")
+    cyc = _one_test("UC1-cyclic", [1, 2, 3], [0.05, 0.1, 0.2],
+                    [[0.78, 0.78, 0.78], [0.79, 0.79, 0.79], [0.77, 0.77, np.nan]], "void_ratio_before_shear")
+    rows = dt_check.rows(uc3, cyc)
+    assert [r["dt_fraction"] for r in rows] == [0.05, 0.1, 0.2]
+    assert rows[0]["seeds"] == [1, 2, 3, 4, 5] and rows[0]["seeds_of"]["e_UC1"] == [1, 2, 3]
+    assert len(rows[0]["e_UC3"]) == 5 and len(rows[0]["e_UC1"]) == 3
+    c = dt_check.compare(rows, reference=0.05)
+    assert c[1]["complete"] and c[1]["safe"] is True                 # 0.1: every seed done, nothing moved
+    assert not c[2]["complete"] and c[2]["safe"] is None             # 0.2: a cyclic seed not done yet
+    assert np.isclose(c[2]["e_UC3"]["shift"], 0.002)                 # (0.81 - 0.80) / 5
+    table, _ = dt_check.table(rows, reference=0.05)
+    assert table[0][0] == "0.05" and table[0][-1] == "reference" and table[2][-1] == "not complete"
+    with pytest.raises(ValueError, match="test UC3 is in two of the files"):
+        dt_check.rows(uc3, uc3)

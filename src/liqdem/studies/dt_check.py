@@ -42,21 +42,37 @@ def _file_step(ds) -> float:
     return json.loads(ds.attrs["config_dt_fraction"])[0] if "config_dt_fraction" in ds.attrs else REFERENCE
 
 
-def rows(ds) -> list[dict]:
-    """One dict per ``dt_fraction`` of the campaign Dataset ``ds``: ``dt_fraction``, ``seeds``, and per
-    seed (arrays of shape (n_seeds,), NaN / None where a case is not done) ``e_UC3``, ``e_UC1``, ``n_l``
-    and ``response_UC3``."""
-    d = ds.sel(scale=ds["scale"].values[0]) if "scale" in ds.dims else ds
-    seeds = [int(s) for s in d["seed"].values]
+def rows(ds, *more) -> list[dict]:
+    """One dict per ``dt_fraction`` of the campaign Dataset ``ds`` (and of ``more`` files, e.g. one file
+    per test with different seeds: ``dt_timed_uc3.nc`` holds UC3 at seeds 1-10, ``dt_timed_cyclic.nc``
+    UC1-cyclic at seeds 1-3): ``dt_fraction``, ``seeds`` (every seed of any file), ``seeds_of`` (per
+    observable, the seeds of the file that holds its test), and per seed of that file (arrays, NaN / None
+    where a case is not done) ``e_UC3``, ``e_UC1``, ``n_l`` and ``response_UC3``.  A test held by two
+    files is refused; an observable whose test no file holds has no seeds (the row is then not complete)."""
+    files = [d.sel(scale=d["scale"].values[0]) if "scale" in d.dims else d for d in (ds, *more)]
+    holder = {}
+    for d in files:
+        for t in d["test"].values:
+            if str(t) in holder:
+                raise ValueError(f"test {t} is in two of the files: give each test once")
+            holder[str(t)] = d
+    of_test = {"e_UC3": "UC3", "response_UC3": "UC3", "e_UC1": "UC1-cyclic", "n_l": "UC1-cyclic"}
+    var = {"e_UC3": "void_ratio_before_shear", "response_UC3": "response", "e_UC1": "void_ratio_before_shear",
+           "n_l": "initial_liquefaction_cycle"}
+    factors = sorted({float(f) for d in files for f in d["dt_fraction"].values})
     out = []
-    for f in d["dt_fraction"].values:
-        r = d.sel(dt_fraction=f)
-        row = {"dt_fraction": float(f), "seeds": seeds,
-               "failed": int(np.sum(r["status"].values == 1))}                 # cases that ran and failed
-        row["e_UC3"] = done_values(r, "UC3", "void_ratio_before_shear")
-        row["e_UC1"] = done_values(r, "UC1-cyclic", "void_ratio_before_shear")
-        row["n_l"] = done_values(r, "UC1-cyclic", "initial_liquefaction_cycle")
-        row["response_UC3"] = response_names(done_values(r, "UC3", "response"))
+    for f in factors:
+        row = {"dt_fraction": f, "seeds": sorted({int(s) for d in files for s in d["seed"].values}),
+               "seeds_of": {}, "failed": 0}
+        for d in files:
+            if np.isclose(d["dt_fraction"].values, f).any():
+                row["failed"] += int(np.sum(d.sel(dt_fraction=f)["status"].values == 1))  # ran and failed
+        for k, t in of_test.items():
+            d = holder.get(t)
+            on = d is not None and np.isclose(d["dt_fraction"].values, f).any()
+            row["seeds_of"][k] = [int(s) for s in d["seed"].values] if on else []
+            v = done_values(d.sel(dt_fraction=f), t, var[k]) if on else np.array([])
+            row[k] = response_names(v) if k == "response_UC3" else v
         out.append(row)
     return out
 
@@ -78,8 +94,7 @@ def compare(dt_rows: list[dict], reference: float = REFERENCE) -> list[dict]:
     out = []
     for r in dt_rows:
         c = {"dt_fraction": r["dt_fraction"], "counts": {x: r["response_UC3"].count(x) for x in RESPONSES}}
-        n = len(r["seeds"])
-        c["complete"] = all(np.isfinite(np.asarray(r[k], float)).sum() == n for k in OBSERVABLES)
+        c["complete"] = all(len(r[k]) and np.isfinite(np.asarray(r[k], float)).all() for k in OBSERVABLES)
         within = []                       # per observable: |shift| <= the reference's seed sd (None: unknown)
         for k in OBSERVABLES:
             a, b = _values(r, k), _values(ref, k)
@@ -124,7 +139,7 @@ def table(dt_rows: list[dict], reference: float = REFERENCE) -> tuple[list[list[
         verdict = ("reference" if np.isclose(r["dt_fraction"], reference) else
                    f"{c['failed']} case{'s' if c['failed'] > 1 else ''} failed" if c["failed"] else
                    {True: "same within the seed scatter", False: "differs", None: "not complete"}[c["safe"]])
-        out.append([f"{r['dt_fraction']:.1f}", seeds(r["e_UC3"], "e"), shift(c, "e_UC3", "e"),
+        out.append([f"{r['dt_fraction']:g}", seeds(r["e_UC3"], "e"), shift(c, "e_UC3", "e"),
                     _letters(r["response_UC3"]),
                     seeds(r["e_UC1"], "e"), shift(c, "e_UC1", "e"), seeds(r["n_l"], "n"), shift(c, "n_l", "n"),
                     f"{reference / r['dt_fraction']:.2f}", verdict])
