@@ -74,3 +74,15 @@ def test_map_rows_read_a_campaign_file_per_scale():
     assert rows[1]["interior"].n == 3 and rows[1]["per_mu_prep"][0]["done"] == 1
     assert rows[0]["per_mu_prep"][1] == {"mu_prep": 0.26, "e": pytest.approx(0.825),
                                          "e_interior": pytest.approx(0.765), "done": 2, "flowed": 2}
+
+
+def test_the_fit_does_not_depend_on_the_order_of_the_cases():
+    """Exactly rounded sums: the same boundary bit for bit whatever order the cases come in."""
+    e = np.array([0.74, 0.75, 0.752, 0.755, 0.757, 0.76, 0.762, 0.77, 0.745, 0.765])
+    y = np.array([0, 0, 1, 0, 1, 0, 1, 1, 0, 1], bool)
+    ref = fit(e, y)
+    assert ref.inside and ref.w > 0
+    for k in range(5):
+        perm = np.random.default_rng(k).permutation(e.size)
+        got = fit(e[perm], y[perm])
+        assert (got.e_b, got.w) == (ref.e_b, ref.w)

@@ -34,6 +34,15 @@ def _bump(path, var, how):
         nc.variables[var][...] = how(nc.variables[var][...])
 
 
+def _assert_refused(bad, tmp_path, message):
+    """``bad`` (a copied, then changed sample) is reported by validate with ``message`` and refused by a run."""
+    problems = validate_file(bad)
+    assert len(problems) == 1 and message in problems[0]
+    with pytest.raises(api.RunRefused, match="cannot be used"):
+        api.run_case(presets.case("UC1", "ci", 1, n_particles=120, axial_strain_max=0.002), tmp_path,
+                     sample_file=bad)
+
+
 @pytest.mark.parametrize("var, how", [("step", lambda x: x + 1), ("time", lambda x: x * (1 + 1e-15)),
                                       ("dt", lambda x: x * 0.5)])
 def test_one_changed_value_of_a_sample_is_refused_on_read_and_by_validate(small_sample, tmp_path, var, how):
@@ -42,11 +51,7 @@ def test_one_changed_value_of_a_sample_is_refused_on_read_and_by_validate(small_
     shutil.copyfile(src, bad)
     assert validate_file(bad) == []
     _bump(bad, var, how)
-    problems = validate_file(bad)
-    assert len(problems) == 1 and "differ from what was written" in problems[0]
-    with pytest.raises(api.RunRefused, match="cannot be used"):
-        api.run_case(presets.case("UC1", "ci", 1, n_particles=120, axial_strain_max=0.002), tmp_path,
-                     sample_file=bad)
+    _assert_refused(bad, tmp_path, "differ from what was written")
 
 
 def test_a_sample_whose_digest_was_removed_is_refused(small_sample, tmp_path):
@@ -57,11 +62,7 @@ def test_a_sample_whose_digest_was_removed_is_refused(small_sample, tmp_path):
     shutil.copyfile(src, bad)
     with netCDF4.Dataset(bad, "a") as nc:
         nc.delncattr("content_digest")
-    problems = validate_file(bad)
-    assert len(problems) == 1 and "'content_digest' is missing" in problems[0]
-    with pytest.raises(api.RunRefused, match="cannot be used"):
-        api.run_case(presets.case("UC1", "ci", 1, n_particles=120, axial_strain_max=0.002), tmp_path,
-                     sample_file=bad)
+    _assert_refused(bad, tmp_path, "'content_digest' is missing")
 
 
 @pytest.mark.parametrize("attr, value", [("void_ratio", 0.123), ("preparation_converged", 0),
@@ -75,11 +76,7 @@ def test_a_changed_attribute_that_a_later_step_reads_is_refused(small_sample, tm
     shutil.copyfile(src, bad)
     with netCDF4.Dataset(bad, "a") as nc:
         nc.setncattr(attr, value)
-    problems = validate_file(bad)
-    assert len(problems) == 1 and "differ from what was written" in problems[0]
-    with pytest.raises(api.RunRefused, match="cannot be used"):
-        api.run_case(presets.case("UC1", "ci", 1, n_particles=120, axial_strain_max=0.002), tmp_path,
-                     sample_file=bad)
+    _assert_refused(bad, tmp_path, "differ from what was written")
 
 
 def test_a_sample_of_schema_1_3_keeps_its_digest_over_the_attributes_it_covered(small_sample, tmp_path):

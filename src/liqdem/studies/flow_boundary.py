@@ -57,27 +57,32 @@ def fit(e, flowed) -> Boundary:
     if loosest_still < densest_flowing:                      # separated: no finite maximum of the likelihood
         return Boundary(0.5 * (loosest_still + densest_flowing), 0.0, "", n, k)
     # overlap: logistic regression P = σ(a + b·z) on the standardised z = (e − mean)/sd, Newton's method on the
-    # exact gradient and Hessian (the log-likelihood is concave), each step halved until it does not decrease
-    mean, sd = float(e.mean()), float(e.std()) or 1.0
+    # exact gradient and Hessian (the log-likelihood is concave), each step halved until it does not decrease.
+    # Sums are math.fsum (exactly rounded, so the same bits whatever numpy's SIMD or BLAS kernels) and the
+    # 2 × 2 Newton system is solved by Cramer's rule.
+    mean = math.fsum(e) / n
+    sd = math.sqrt(math.fsum((e - mean) ** 2) / n) or 1.0
     z = (e - mean) / sd
-    X = np.column_stack([np.ones_like(z), z])
-    beta = np.zeros(2)
+    a_, b_ = 0.0, 0.0
 
-    def nll(b):
-        t = X @ b
-        return float(np.sum(np.logaddexp(0.0, t) - y * t))
+    def nll(a0, b0):
+        t = a0 + b0 * z
+        return math.fsum(np.logaddexp(0.0, t) - y * t)
 
     for _ in range(100):
-        p = 1.0 / (1.0 + np.exp(-(X @ beta)))
-        grad = X.T @ (p - y)
-        hess = (X * (p * (1.0 - p))[:, None]).T @ X
-        step = np.linalg.solve(hess + 1e-12 * np.eye(2), grad)
-        t, f0 = 1.0, nll(beta)
-        while t > 1e-10 and nll(beta - t * step) > f0:
+        p = 1.0 / (1.0 + np.exp(-(a_ + b_ * z)))
+        r, v = p - y, p * (1.0 - p)
+        g0, g1 = math.fsum(r), math.fsum(z * r)
+        h00, h01, h11 = math.fsum(v) + 1e-12, math.fsum(v * z), math.fsum(v * z * z) + 1e-12
+        det = h00 * h11 - h01 * h01
+        s0, s1 = (h11 * g0 - h01 * g1) / det, (h00 * g1 - h01 * g0) / det
+        t, f0 = 1.0, nll(a_, b_)
+        while t > 1e-10 and nll(a_ - t * s0, b_ - t * s1) > f0:
             t *= 0.5
-        beta = beta - t * step
-        if np.max(np.abs(t * step)) < 1e-12:
+        a_, b_ = a_ - t * s0, b_ - t * s1
+        if max(abs(t * s0), abs(t * s1)) < 1e-12:
             break
+    beta = (a_, b_)
     x = (mean - sd * beta[0] / beta[1], sd / beta[1]) if beta[1] > 0 else (math.nan, math.nan)
     e_b, w = float(x[0]), float(x[1])
     if not math.isfinite(e_b):              # flowing more often at the denser end: no boundary of this shape
