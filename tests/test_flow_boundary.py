@@ -86,3 +86,43 @@ def test_the_fit_does_not_depend_on_the_order_of_the_cases():
         perm = np.random.default_rng(k).permutation(e.size)
         got = fit(e[perm], y[perm])
         assert (got.e_b, got.w) == (ref.e_b, ref.w)
+
+
+def _prep_file(test, seeds, mus, scales, e, status=None):
+    import xarray as xr
+    e = np.asarray(e, float)
+    st = np.zeros(e.shape, np.int8) if status is None else status
+    dims = ("test", "seed", "scale", "mu_prep", "rolling_limit_scale")
+    return xr.Dataset({"void_ratio_before_shear": (dims, e), "status": (dims, st)},
+                      coords={"test": [test], "seed": seeds, "scale": ["quick"], "mu_prep": mus,
+                              "rolling_limit_scale": scales})
+
+
+def test_mu_prep_per_scale_brackets_a_target_with_an_added_denser_sweep_point():
+    from liqdem.studies.flow_boundary import mu_prep_per_scale, seed_mean_e
+    # the map: μ_prep 0.16 / 0.21 at s = 0.6, seeds 1-2, seed means 0.79 / 0.80
+    sweep = _prep_file("UC3", [1, 2], [0.16, 0.21], [0.6], np.array([[0.785, 0.795], [0.795, 0.805]])[None, :, None, :, None])
+    # the addition: μ_prep 0.11, seed mean 0.77 (one seed not done)
+    status = np.zeros((1, 3, 1, 1, 1), np.int8)
+    status[0, 2] = 2
+    dense = _prep_file("UC1", [1, 2, 3], [0.11], [0.6], np.array([0.765, 0.775, 0.9])[None, :, None, None, None], status)
+    assert seed_mean_e(dense) == {0.6: {0.11: pytest.approx(0.77)}}
+    alone = mu_prep_per_scale([sweep], {"UC1": 0.78, "UC3": 0.795})
+    assert math.isnan(alone[0.6]["UC1"]) and alone[0.6]["UC3"] == pytest.approx(0.185)
+    both = mu_prep_per_scale([sweep, dense], {"UC1": 0.78, "UC3": 0.795})
+    assert both[0.6]["UC1"] == pytest.approx(0.135) and both[0.6]["UC3"] == pytest.approx(0.185)
+
+
+def test_the_band_is_the_seed_mean_of_the_done_samples_per_test():
+    import xarray as xr
+    from liqdem.studies.flow_boundary import band
+    e_i = np.array([[0.73, 0.74, 0.75], [0.74, 0.745, 0.76]])[:, :, None]
+    status = np.zeros(e_i.shape, np.int8)
+    status[1, 2, 0] = 2                                   # UC3 seed 3 not done
+    dims = ("test", "seed", "scale")
+    ds = xr.Dataset({"void_ratio_interior_2d50": (dims, e_i), "void_ratio_before_shear": (dims, e_i + 0.05),
+                     "status": (dims, status)}, coords={"test": ["UC2", "UC3"], "seed": [1, 2, 3], "scale": ["paper"]})
+    b = band(ds)
+    assert b["UC2"]["e_interior"] == pytest.approx(0.74) and b["UC2"]["seeds"] == [1, 2, 3]
+    assert b["UC3"]["e_interior"] == pytest.approx(0.7425) and b["UC3"]["seeds"] == [1, 2]
+    assert b["UC3"]["e"] == pytest.approx(0.7925)

@@ -150,3 +150,53 @@ def pick_scale(rows: list[dict], band: tuple[float, float]) -> dict:
                     r["interior"].side for r in rows})
     return {"s": math.nan, "middle": middle,
             "why": f"no crossing of {middle:.4f}: the boundaries lie {' / '.join(sides) or 'nowhere'} of it"}
+
+
+def band(ds, interior: str = "void_ratio_interior_2d50") -> dict:
+    """The rule's band (step 1): per test of a band file (``rolling_scale_band.yaml``'s combined Dataset,
+    test × seed × scale, prepare-only), the seed mean of the exact-volume interior e (``interior``) and of the
+    global e over the done cases: ``{test: {"e_interior", "e", "seeds", "e_interior_seeds"}}``; ``seeds``
+    lists the seeds done."""
+    d = ds.sel(scale=ds["scale"].values[0]) if "scale" in ds.dims else ds
+    out = {}
+    for t in d["test"].values:
+        r = d.sel(test=t)
+        done = r["status"].values == 0
+        e_i = r[interior].values[done].astype(float)
+        e_g = r["void_ratio_before_shear"].values[done].astype(float)
+        out[str(t)] = {"e_interior": math.fsum(e_i) / e_i.size if e_i.size else math.nan,
+                       "e": math.fsum(e_g) / e_g.size if e_g.size else math.nan,
+                       "seeds": [int(s) for s in r["seed"].values[done]], "e_interior_seeds": [float(x) for x in e_i]}
+    return out
+
+
+def seed_mean_e(ds) -> dict:
+    """{s: {μ_prep: seed-mean global e}} of any campaign file with the dimensions mu_prep and
+    rolling_limit_scale (a map or a prepare-only addition to it; one test), over its done cases."""
+    d = ds.isel(test=0) if "test" in ds.dims else ds
+    d = d.sel(scale=d["scale"].values[0]) if "scale" in d.dims else d
+    out: dict = {}
+    for s in d["rolling_limit_scale"].values:
+        for m in d["mu_prep"].values:
+            r = d.sel(rolling_limit_scale=s, mu_prep=m)
+            e = r["void_ratio_before_shear"].values[r["status"].values == 0].astype(float)
+            if e.size:
+                out.setdefault(float(s), {})[float(m)] = math.fsum(e) / e.size
+    return out
+
+
+def mu_prep_per_scale(files, targets: dict) -> dict:
+    """The rule's μ_prep per s and sample: ``{s: {sample: μ_prep or NaN}}`` for ``targets`` {sample: e}
+    (quick-scale targets, the default's calibration record), interpolated by :func:`mu_prep_for` in the
+    seed-mean e of every file of ``files`` together (:func:`seed_mean_e`; a μ_prep in two files must be the
+    same sweep point, so the first file's mean is kept)."""
+    merged: dict = {}
+    for ds in files:
+        for s, per in seed_mean_e(ds).items():
+            for m, e in per.items():
+                merged.setdefault(s, {}).setdefault(m, e)
+    out = {}
+    for s, per in sorted(merged.items()):
+        mus = sorted(per)
+        out[s] = {k: mu_prep_for(mus, [per[m] for m in mus], t) for k, t in targets.items()}
+    return out
