@@ -51,10 +51,9 @@ def test_denser_cases_flowing_more_often_have_no_boundary():
     assert b.side == "reversed" and math.isnan(b.e_b)
 
 
-def test_map_rows_read_a_campaign_file_per_scale():
+def _map_file():
     import xarray as xr
     from liqdem.claims.responses import RESPONSES
-    from liqdem.studies.flow_boundary import map_rows
     seeds, mus, scales = [1, 2], [0.16, 0.26], [0.25, 1.0]
     shape = (1, 2, 1, 2, 2)
     e = np.array([[0.78, 0.82], [0.79, 0.83]])[None, :, None, :, None].repeat(2, axis=4)
@@ -68,6 +67,12 @@ def test_map_rows_read_a_campaign_file_per_scale():
                      "response": (dims, resp), "status": (dims, status)},
                     coords={"test": ["UC3"], "seed": seeds, "scale": ["quick"], "mu_prep": mus,
                             "rolling_limit_scale": scales})
+    return ds, scales
+
+
+def test_map_rows_read_a_campaign_file_per_scale():
+    from liqdem.studies.flow_boundary import map_rows
+    ds, scales = _map_file()
     rows = map_rows(ds)
     assert [r["s"] for r in rows] == scales
     assert rows[0]["interior"].e_b == pytest.approx(0.5 * (0.73 + 0.76)) and rows[0]["interior"].n == 4
@@ -126,3 +131,17 @@ def test_the_band_is_the_seed_mean_of_the_done_samples_per_test():
     assert b["UC2"]["e_interior"] == pytest.approx(0.74) and b["UC2"]["seeds"] == [1, 2, 3]
     assert b["UC3"]["e_interior"] == pytest.approx(0.7425) and b["UC3"]["seeds"] == [1, 2]
     assert b["UC3"]["e"] == pytest.approx(0.7925)
+
+
+def test_the_rule_outcome_reads_the_band_from_its_file_and_finds_no_scale_when_all_lie_above(capsys):
+    import xarray as xr
+    from liqdem.studies.flow_boundary import rule_outcome
+    ds, _ = _map_file()                                  # interior boundaries 0.745 at both s
+    dims = ("test", "seed", "scale")
+    e_i = np.array([[0.70, 0.71], [0.72, 0.73]])[:, :, None]
+    bd = xr.Dataset({"void_ratio_interior_2d50": (dims, e_i), "void_ratio_before_shear": (dims, e_i + 0.05),
+                     "status": (dims, np.zeros(e_i.shape, np.int8))},
+                    coords={"test": ["UC2", "UC3"], "seed": [1, 2], "scale": ["paper"]})
+    out = rule_outcome(ds, bd)
+    assert out["edges"] == (pytest.approx(0.705), pytest.approx(0.725))
+    assert math.isnan(out["pick"]["s"]) and "above" in out["pick"]["why"] and out["other_reading"] == []

@@ -200,3 +200,48 @@ def mu_prep_per_scale(files, targets: dict) -> dict:
         mus = sorted(per)
         out[s] = {k: mu_prep_for(mus, [per[m] for m in mus], t) for k, t in targets.items()}
     return out
+
+
+OTHER_READING = (0.783, 0.792)
+"""Issue 32 item 7: if the paper's e was read in a measurement sphere, the interior boundary must lie in
+this range (the paper's UC2 and UC3 e); the map says whether any s puts it there, deciding nothing."""
+
+
+def rule_outcome(map_ds, band_ds) -> dict:
+    """The rule of ``book/campaigns/rolling_scale.md`` applied to a map file and a band file: ``rows``
+    (:func:`map_rows`), ``band`` (:func:`band`), the band's interior e of UC2 and UC3, ``pick``
+    (:func:`pick_scale`) and ``other_reading``: the s whose interior boundary lies in :data:`OTHER_READING`."""
+    rows = map_rows(map_ds)
+    b = band(band_ds)
+    edges = (b["UC2"]["e_interior"], b["UC3"]["e_interior"])
+    lo, hi = OTHER_READING
+    return {"rows": rows, "band": b, "edges": edges, "pick": pick_scale(rows, edges),
+            "other_reading": [r["s"] for r in rows if r["interior"].inside and lo <= r["interior"].e_b <= hi]}
+
+
+def main(argv=None) -> int:
+    """Print the rule's outcome: ``python -m liqdem.studies.flow_boundary MAP.nc BAND.nc``."""
+    import argparse
+
+    import xarray as xr
+    ap = argparse.ArgumentParser(prog="python -m liqdem.studies.flow_boundary",
+                                 description="the flow boundary per rolling-limit scale s, the band and the s the rule picks")
+    ap.add_argument("map", help="combined file of rolling_scale_map.yaml")
+    ap.add_argument("band", help="combined file of rolling_scale_band.yaml")
+    a = ap.parse_args(argv)
+    out = rule_outcome(xr.load_dataset(a.map), xr.load_dataset(a.band))
+    for r in out["rows"]:
+        i, g = r["interior"], r["global"]
+        print(f"s = {r['s']:g}: e_b interior {i.e_b:.4f} (w {i.w:.4f}, {i.n_flow}/{i.n} flow{', ' + i.side if i.side else ''}), "
+              f"global {g.e_b:.4f}")
+    for t, v in out["band"].items():
+        print(f"band {t}: interior e {v['e_interior']:.4f} (seeds {v['seeds']}: "
+              f"{' '.join(f'{x:.4f}' for x in v['e_interior_seeds'])}), global {v['e']:.4f}")
+    p = out["pick"]
+    print(f"middle {p['middle']:.4f}: s* = {p['s']:.3g} ({p['why']})")
+    print(f"other reading ({OTHER_READING[0]}-{OTHER_READING[1]}): {out['other_reading'] or 'no s'}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
