@@ -249,12 +249,19 @@ def best_on_responses(study_rows: list[dict]) -> list[dict]:
                                    if r["run"] and r["response_matches"][1] and r["response_matches"][0] == top]
 
 
-def _fmt_e(v) -> str:
+def fmt_seeds(v, spread) -> str:
+    """The finite values of ``v`` (one per seed) as the book's tables write them: '–' for none, the value
+    (three decimals) for one, ``spread(values)`` for more."""
     v = np.asarray(v, float)
     v = v[np.isfinite(v)]
     if v.size == 0:
         return "–"
-    return f"{v.mean():.3f} [{v.min():.3f}–{v.max():.3f}]" if v.size > 1 else f"{v[0]:.3f}"
+    return spread(v) if v.size > 1 else f"{v[0]:.3f}"
+
+
+def _fmt_e(v) -> str:
+    """'mean [min–max]' over the seeds (:func:`fmt_seeds`)."""
+    return fmt_seeds(v, lambda x: f"{x.mean():.3f} [{x.min():.3f}–{x.max():.3f}]")
 
 
 def _fmt_distance(r: dict) -> str:

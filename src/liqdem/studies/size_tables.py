@@ -1,0 +1,138 @@
+"""The size check of the chapter 'Beyond the paper': the monotonic tests at ci, quick and paper scale,
+read from the compact file ``size.nc`` (:func:`liqdem.studies.ensemble.size_check`).
+
+The file holds, over (size_test, scale, seed), the void ratios before shear (global and of the interior
+region), the response code (:data:`~liqdem.claims.responses.RESPONSES`), q on a shear-strain grid (Pa),
+the claims' outcome codes (2 ✔, 1 ≈, 0 ✘, −1 not decided), the wall times (s) and UC1-cyclic's N_L per
+(scale, seed).  A (test, scale, seed) case ran when its void ratio is finite.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import xarray as xr
+
+from ..claims.responses import LETTER, PAPER_RESPONSE, RESPONSES
+from .ensemble import OUTCOME_SYMBOL
+from .figures import Plain
+from .study import PAPER_E, fmt_seeds
+
+
+def _cases(size, var, t, sc) -> np.ndarray:
+    return size[var].sel(size_test=t, scale=sc).values
+
+
+def letters(size: xr.Dataset, t: str, sc: str) -> str:
+    """The response letters (D Q S F) of test ``t`` at scale ``sc``, one per seed that ran."""
+    ok = np.isfinite(_cases(size, "void_ratio_before_shear", t, sc))
+    return "".join(LETTER[RESPONSES[int(v)]] for v in _cases(size, "response", t, sc)[ok])
+
+
+def mean_sd(v) -> str:
+    """'mean ± sd' (ddof 1) of the finite values, three decimals; the value alone for one, '–' for none."""
+    return fmt_seeds(v, lambda x: f"{x.mean():.3f} ± {x.std(ddof=1):.3f}")
+
+
+def seed_mean(size: xr.Dataset, var: str, t: str, sc: str) -> float:
+    """Mean over the seeds that ran of ``var`` (NaN if none ran)."""
+    v = _cases(size, var, t, sc)
+    v = v[np.isfinite(v)]
+    return float(v.mean()) if v.size else float("nan")
+
+
+def seed_sd(size: xr.Dataset, t: str, sc: str) -> float:
+    """Standard deviation (ddof 1) of the global e before shear between the seeds (NaN below two)."""
+    v = _cases(size, "void_ratio_before_shear", t, sc)
+    v = v[np.isfinite(v)]
+    return float(v.std(ddof=1)) if v.size > 1 else float("nan")
+
+
+def table_rows(size: xr.Dataset) -> list[list]:
+    """Rows (scale, particles, test, seeds run, global e, interior e, responses, q peak in kPa as
+    mean ± sd, the claims' symbols per seed) of every (scale, test) that ran; the claims of a test are
+    those whose id starts with it, joined by ' / '."""
+    rows = []
+    for sc in size["scale"].values:
+        for t in size["size_test"].values:
+            ok = np.isfinite(_cases(size, "void_ratio_before_shear", t, sc))
+            if not ok.any():
+                continue
+            qpk = np.nanmax(_cases(size, "size_q", t, sc)[ok], axis=1) / 1e3
+            oc = size["claim_outcome"].sel(scale=sc)
+            outs = " / ".join("".join(OUTCOME_SYMBOL[int(v)] for v in oc.sel(claim=c).values[ok])
+                              for c in size["claim"].values if c.startswith(t + "-"))
+            rows.append([sc, int(size["n_particles"].sel(scale=sc)), t, int(ok.sum()),
+                         mean_sd(_cases(size, "void_ratio_before_shear", t, sc)),
+                         mean_sd(_cases(size, "void_ratio_interior_before_shear", t, sc)), letters(size, t, sc),
+                         f"{qpk.mean():.0f} ± {qpk.std(ddof=1) if ok.sum() > 1 else 0:.0f}", outs])
+    return rows
+
+
+def largest(size: xr.Dataset) -> str:
+    """The largest scale of the file: 'paper' if it has one, else its last."""
+    scales = list(size["scale"].values)
+    return "paper" if "paper" in scales else str(scales[-1])
+
+
+def against_paper(size: xr.Dataset) -> dict:
+    """The responses at the largest scale against the paper's (UC1 D, UC2 Q, UC3 F): ``scale``,
+    ``as_paper`` (the tests every seed of which responds as the paper's) and ``differ``, a list of
+    (test, its letters, the paper's letter) for the others."""
+    big = largest(size)
+    tests = [str(t) for t in size["size_test"].values]
+    same = [t for t in tests if letters(size, t, big) and set(letters(size, t, big)) == {LETTER[PAPER_RESPONSE[t]]}]
+    return {"scale": big, "as_paper": same,
+            "differ": [(t, letters(size, t, big), LETTER[PAPER_RESPONSE[t]]) for t in tests if t not in same]}
+
+
+def values(size: xr.Dataset) -> dict:
+    """The numbers the chapter's list of what the sizes say quotes: ``sd_<test>_<scale>`` (:func:`seed_sd`),
+    ``resp_<test>_<scale>`` (:func:`letters`, '–' for none), ``size_big`` (:func:`largest`), ``size_scales``
+    ('ci → quick → paper'), ``size_e_global`` and ``size_e_interior`` (seed-mean e of each test over the
+    scales, 'UC1 0.845 → 0.783 → 0.744; …'), ``size_paper_e`` (the paper's e, 'a / b / c') and
+    ``frac_<scale>``, 'k of n' (seed, claim) pairs reproduced of those decided."""
+    scales = [str(s) for s in size["scale"].values]
+    tests = [str(t) for t in size["size_test"].values]
+
+    def over_scales(var):
+        return Plain("; ".join(f"{t} " + " → ".join(f"{seed_mean(size, var, t, sc):.3f}" for sc in scales)
+                               for t in tests))
+    out = {}
+    for t in tests:
+        for sc in scales:
+            out[f"sd_{t}_{sc}"] = seed_sd(size, t, sc)
+            out[f"resp_{t}_{sc}"] = Plain(letters(size, t, sc) or "–")
+    out.update(size_big=Plain(largest(size)), size_e_global=over_scales("void_ratio_before_shear"),
+               size_e_interior=over_scales("void_ratio_interior_before_shear"),
+               size_scales=Plain(" → ".join(scales)), size_paper_e=Plain(" / ".join(f"{PAPER_E[t]:.3f}" for t in tests)))
+    for sc in scales:
+        o = size["claim_outcome"].sel(scale=sc).values
+        decided = o[o >= 0]
+        out[f"frac_{sc}"] = f"{(decided == 2).sum()} of {decided.size}"
+    return out
+
+
+def cyclic_n_l(size: xr.Dataset, sc: str) -> str:
+    """UC1-cyclic's N_L per seed that ran at scale ``sc``: '15, 12', 'none in 30' for a seed that did not
+    liquefy in its 30 cycles; 'not run' if none ran, '–' if the file has no cyclic test or no such scale."""
+    if "cyclic_initial_liquefaction_cycle" not in size or sc not in size["scale"].values:
+        return "–"
+    nl = size["cyclic_initial_liquefaction_cycle"].sel(scale=sc).values
+    run = size["cyclic_cycles_run"].sel(scale=sc).values
+    out = [str(int(n)) if np.isfinite(n) else f"none in {int(r)}" for n, r in zip(nl, run) if np.isfinite(r)]
+    return ", ".join(out) or "not run"
+
+
+def wall_time_rows(size: xr.Dataset) -> list[list]:
+    """Rows (test, seed, preparation, test) of the paper-scale runs, wall times in minutes (one decimal);
+    UC1-cyclic's preparation is UC1's sample.  Empty without paper-scale runs."""
+    if "paper" not in size["scale"].values or "test_wall_s" not in size:
+        return []
+    seeds = size["seed"].values
+    rows = []
+    for t in size["size_test"].values:
+        w, pw = _cases(size, "test_wall_s", t, "paper"), _cases(size, "preparation_wall_s", t, "paper")
+        rows += [[t, int(seeds[k]), f"{pw[k] / 60:.1f}", f"{w[k] / 60:.1f}"] for k in np.flatnonzero(np.isfinite(w))]
+    cw = size["cyclic_test_wall_s"].sel(scale="paper").values
+    rows += [["UC1-cyclic", int(seeds[k]), "(UC1's sample)", f"{cw[k] / 60:.1f}"] for k in np.flatnonzero(np.isfinite(cw))]
+    return rows
