@@ -29,9 +29,10 @@ def provenance(files: dict[str, xr.Dataset]) -> list[dict]:
              "commits": ds.attrs["source_commits"], "mismatch": default_mismatch(ds)} for name, ds in files.items()]
 
 
-def stale(files: dict[str, xr.Dataset]) -> dict[str, str]:
-    """{name: why} of the files of ``files`` made with another configuration than today's default."""
-    return {p["name"]: p["mismatch"] for p in provenance(files) if p["mismatch"]}
+def stale(files: dict[str, xr.Dataset | None]) -> dict[str, str]:
+    """{name: why} of the files of ``files`` made with another configuration than today's default
+    (:func:`~liqdem.studies.ensemble.default_mismatch`); a name without a file (None) is left out."""
+    return {name: why for name, ds in files.items() if ds is not None and (why := default_mismatch(ds))}
 
 
 def void_ratio_rows(rob: xr.Dataset) -> list[list[str]]:
