@@ -114,11 +114,10 @@ def test_counts_runner_up_and_the_other_observables(tmp_path):
     assert [study.name(r) for r, _ in other] == ["walls / contact_radius", "walls / length"]
     d = study.quick_scale_delta(by["walls / contact_radius"], best)
     assert np.allclose(d, [-0.04, -0.05, -0.05])
-    note = study.unranked_walls_note(rows, best)
-    assert "walls / contact_radius: denser than the chosen row at quick scale (Δe -0.040 / -0.050 / -0.050)" in note
-    assert "walls / length: not denser in every sample" in note                # +0.01 in UC3
+    assert [study.denser(d) for _, d in other] == [True, False]                # length: +0.01 in UC3
+    assert study.denser(None) is None
     assert study.unranked_walls(rows, by["periodic / overlap"]) == []          # a periodic best: not comparable
-    assert study.unranked_walls_note(rows, None) == "none"
+    assert study.unranked_walls(rows, None) == []
 
 
 def test_the_default_configuration_is_the_closest_row_of_the_committed_study():
@@ -143,8 +142,7 @@ def test_reading_contrast_puts_density_and_n_l_side_by_side(tmp_path):
     assert c[0]["n_l_a"] == "9 10 none" and c[0]["n_l_b"] == "5 6 7"
     assert study.reading_contrast(rows, "length", "contact_radius") == []     # length not run
     by = {study.name(r): r for r in rows}
-    assert study.behaviour(by["periodic / overlap"]) == ("periodic / overlap: responses as the paper's 9 of 9, "
-                                                         "liquefies in 2 of 3 seeds (N_L within 9 ± 2 in 2)")
+    assert study.behaviour(by["periodic / overlap"]) == {"matches": (9, 9), "liquefied": 2, "ran": 3, "within": 2}
 
 
 def test_rows_of_a_calibrated_configuration_from_size_and_campaign_files(tmp_path):
@@ -182,8 +180,6 @@ def test_n_l_bracket_of_two_readings():
     assert not study.n_l_bracket([a, {"lever_arm": "x", "n_l": np.array([10.0])}])[1]   # both above 9
     assert not study.n_l_bracket([a, {"lever_arm": "x", "n_l": np.array([9.0])}])[1]    # 9 itself: not between
     assert study.n_l_bracket([a, b, none])[1]
-    assert study.n_l_bracket_note([a, b]) == ("the paper's N_L = 9 lies between the two readings' seed means "
-                                              "of N_L (contact_radius 13.5, length 4.7)")
 
 
 def test_walls_size_order_compares_the_ranked_walled_rows_at_both_sizes(tmp_path):
@@ -193,7 +189,6 @@ def test_walls_size_order_compares_the_ranked_walled_rows_at_both_sizes(tmp_path
     ds = study.load(tmp_path)
     one = study.rows(ds, _paper_walls("overlap", [0.75, 0.79, 0.80], 3))
     assert study.walls_size_order(one) is None                       # only one walled row ranked
-    assert study.walls_size_order_note(one) == "fewer than two walled rows are ranked yet"
 
     def both(e_cr):
         checks = xr.concat([_paper_walls("overlap", [0.75, 0.79, 0.80], 3),
@@ -203,8 +198,8 @@ def test_walls_size_order_compares_the_ranked_walled_rows_at_both_sizes(tmp_path
     assert kept == {"quick": ["walls / contact_radius", "walls / overlap"],
                     "paper": ["walls / contact_radius", "walls / overlap"], "same": True}
     swapped = both([0.76, 0.80, 0.81])
-    assert not study.walls_size_order(swapped)["same"]
-    assert study.walls_size_order_note(swapped).startswith("the walled rows do not keep")
+    assert study.walls_size_order(swapped) == {"quick": ["walls / contact_radius", "walls / overlap"],
+                                               "paper": ["walls / overlap", "walls / contact_radius"], "same": False}
 
 
 def test_seed_span_writes_a_run_of_seeds_as_a_range_and_others_as_a_list():

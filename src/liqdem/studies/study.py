@@ -198,16 +198,9 @@ def unranked_walls(study_rows: list[dict], best: dict | None) -> list[tuple[dict
             if r["boundary"] == "walls" and r is not best and not ranked(r)]
 
 
-def unranked_walls_note(study_rows: list[dict], best: dict | None) -> str:
-    """The model chapter's sentence on :func:`unranked_walls` ('none' if there are none)."""
-    notes = []
-    for r, d in unranked_walls(study_rows, best):
-        if d is None:
-            notes.append(f"{name(r)}: not run yet")
-        else:
-            notes.append(f"{name(r)}: " + ("denser" if (d < 0).all() else "not denser in every sample")
-                         + " than the chosen row at quick scale (Δe " + " / ".join(f"{x:+.3f}" for x in d) + ")")
-    return "; ".join(notes) or "none"
+def denser(delta: np.ndarray | None) -> bool | None:
+    """Whether a :func:`quick_scale_delta` says denser in every sample (None: not run)."""
+    return None if delta is None else bool((np.asarray(delta) < 0).all())
 
 
 def walls_size_order(study_rows: list[dict]) -> dict | None:
@@ -223,18 +216,6 @@ def walls_size_order(study_rows: list[dict]) -> dict | None:
     paper = sorted(walls, key=lambda r: np.mean([r["e_mean_for_distance"][s] for s in SAMPLES]))
     return {"quick": [name(r) for r in quick], "paper": [name(r) for r in paper],
             "same": [name(r) for r in quick] == [name(r) for r in paper]}
-
-
-def walls_size_order_note(study_rows: list[dict]) -> str:
-    """The model chapter's sentence on :func:`walls_size_order`."""
-    o = walls_size_order(study_rows)
-    if o is None:
-        return "fewer than two walled rows are ranked yet"
-    if o["same"]:
-        return "the walled rows keep their quick-scale order of density at the paper's size (densest first: " \
-            + ", ".join(o["paper"]) + ")"
-    return ("the walled rows do not keep their quick-scale order of density at the paper's size (densest first, "
-            "quick: " + ", ".join(o["quick"]) + "; paper: " + ", ".join(o["paper"]) + ")")
 
 
 def best_on_n_l(study_rows: list[dict]) -> list[dict]:
@@ -284,14 +265,13 @@ def fmt_n_l(r: dict) -> str:
     return " ".join(fmt_cycle(x) for x in r["n_l"])
 
 
-def behaviour(r: dict) -> str:
-    """A row's observables other than the void ratio, in words: 'walls / length: responses as the
-    paper's 4 of 9, liquefies in 3 of 3 seeds (N_L within 9 ± 2 in 1)'."""
-    m = r["response_matches"]
+def behaviour(r: dict) -> dict:
+    """A row's observables other than the void ratio: ``matches`` (responses as the paper's, of those run),
+    ``liquefied`` (seeds whose UC1-cyclic liquefied) of ``ran`` (seeds it ran) and ``within`` (seeds with
+    N_L within :data:`PAPER_NL` ± 2)."""
     nl = np.asarray(r["n_l"], float)
-    ran = int(np.isfinite(nl).sum())
-    return (f"{name(r)}: responses as the paper's {m[0]} of {m[1]}, liquefies in {int(np.sum(nl > 0))} of {ran} "
-            f"seeds (N_L within {PAPER_NL} ± 2 in {r['n_l_within'][0]})")
+    return {"matches": r["response_matches"], "liquefied": int(np.sum(nl > 0)), "ran": int(np.isfinite(nl).sum()),
+            "within": r["n_l_within"][0]}
 
 
 def mean_n_l(r: dict) -> float:
@@ -306,13 +286,6 @@ def n_l_bracket(study_rows: list[dict]) -> tuple[dict, bool]:
     means = {r["lever_arm"]: mean_n_l(r) for r in study_rows}
     lo_hi = sorted(v for v in means.values() if np.isfinite(v))
     return means, len(lo_hi) == 2 and lo_hi[0] < PAPER_NL < lo_hi[1]
-
-
-def n_l_bracket_note(study_rows: list[dict]) -> str:
-    """The model chapter's sentence on :func:`n_l_bracket`."""
-    means, between = n_l_bracket(study_rows)
-    return (f"the paper's N_L = {PAPER_NL} {'lies' if between else 'does not lie'} between the two readings' "
-            "seed means of N_L (" + ", ".join(f"{a} {v:.1f}" for a, v in means.items()) + ")")
 
 
 def reading_contrast(study_rows: list[dict], a: str, b: str) -> list[dict]:

@@ -1,0 +1,118 @@
+"""The numbers and tables of the model chapter: the lever arm of the ``contact_radius`` reading at the
+start of shearing, the model-form study's summary (:mod:`liqdem.studies.study`), and the calibrated rows
+(the records of :mod:`liqdem.studies.seed_calibration` and their samples at the paper's size).
+
+Lengths are returned in units of R* = d50/4 (the R* of two grains of diameter d50), forces in mN,
+stresses in kPa; void ratios are dimensionless.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+
+from ..claims.responses import classified_by_another
+from ..paper import ROLLING_LENGTH, TABLE1
+from ..presets import MU_PREP
+from ..params import Material
+from . import study
+from .ensemble import sample_void_ratios
+from .figures import Plain
+
+
+def contact_radius_lever(uc1: xr.Dataset) -> dict:
+    """The ``contact_radius`` lever arm L_r = μ_r a at the start of UC1's shear, for two grains of diameter
+    d50 carrying the mean normal force ⟨f_n⟩ of the first snapshot.
+
+    With R* = d50/4 the Hertz overlap is δ = (3⟨f_n⟩ / (4 E* √R*))^(2/3) and the contact radius a = √(R*δ).
+    Returns ``fn0_mN`` (⟨f_n⟩, mN), ``p0_kPa`` (p′ before shear), ``a_over_R`` (a/R*), ``delta_over_R``,
+    ``lr_over_R`` (μ_r a/R*), ``lr_over_Rg`` (μ_r a in grain radii, d50/2), ``ratio_radius`` (the
+    ``radius`` reading's μ_r R* over μ_r a) and ``length_over_R`` (the ``length`` reading's fixed L_r in R*)."""
+    fn0 = float(uc1["contact_normal_force"].values[: int(uc1["snapshot_offset"].values[1])].mean())
+    rstar = TABLE1.d50 / 4
+    delta = (3 * fn0 / (4 * Material().effective_modulus * math.sqrt(rstar))) ** (2 / 3)
+    a = math.sqrt(rstar * delta)
+    mu_r = TABLE1.rolling_resistance_coefficient
+    return {"fn0_mN": fn0 * 1e3, "p0_kPa": float(uc1.attrs["p0"]) / 1e3, "a_over_R": a / rstar,
+            "lr_over_R": mu_r * a / rstar, "delta_over_R": delta / rstar, "lr_over_Rg": mu_r * a / (2 * rstar),
+            "ratio_radius": mu_r * rstar / (mu_r * a), "length_over_R": ROLLING_LENGTH / rstar}
+
+
+def _listing(rows: list[dict], key: str) -> Plain:
+    return Plain(", ".join(f"{study.name(r)} ({r[key][0]} of {r[key][1]})" for r in rows) or "none")
+
+
+def model_form_values(study_rows: list[dict]) -> dict:
+    """The model-form study's summary: ``mf_rows_done`` and ``mf_rows_complete`` (:func:`study.counts`) of
+    ``mf_rows_total`` (boundaries × readings), ``mf_best`` and ``mf_best_distance`` (the :func:`study.closest`
+    row and its distance, 'none yet' / '–' without one), ``mf_nl_rows`` and ``mf_resp_rows`` (the rows of
+    :func:`study.best_on_n_l` and :func:`study.best_on_responses`, 'name (k of n)' listings)."""
+    done, complete = study.counts(study_rows)
+    best = study.closest(study_rows)
+    return {"mf_rows_done": done, "mf_rows_complete": complete,
+            "mf_rows_total": len(study.BOUNDARIES) * len(study.STUDY_LEVER_ARMS),
+            "mf_best": Plain("none yet" if best is None else study.name(best)),
+            "mf_best_distance": Plain("–" if best is None else f"{best['distance']:.3f}"),
+            "mf_nl_rows": _listing(study.best_on_n_l(study_rows), "n_l_within"),
+            "mf_resp_rows": _listing(study.best_on_responses(study_rows), "response_matches")}
+
+
+def classified_earlier(beyond) -> dict[str, str]:
+    """{file name: the classifier it names} of the model-form files whose responses were classified by
+    another rule than today's (:func:`liqdem.claims.responses.classified_by_another`)."""
+    return {f.name: c for f in sorted(Path(beyond).glob("model_form_*.nc"))
+            if (c := classified_by_another(xr.load_dataset(f)))}
+
+
+def calibration_rows(rec: dict, default: dict | None = None) -> list[list[str]]:
+    """Rows (sample, the paper's μ_prep, [the default row's calibrated μ_prep,] the calibrated μ_prep, the seed
+    mean of e, the target e, 'yes' / 'NO' within the tolerance) of a calibration record; ``default`` (the
+    default row's record) adds its μ_prep beside this one's."""
+    return [[s, f"{MU_PREP[s]:.2f}"] + ([f"{default['samples'][s]['mu_prep']:.4f}"] if default else [])
+            + [f"{r['mu_prep']:.4f}", f"{r['e']:.4f}", f"{r['target_e']:.4f}", "yes" if r["within_tol"] else "NO"]
+            for s, r in rec["samples"].items()]
+
+
+def calibrated_at_paper_size(checks: xr.Dataset | None, paper: xr.Dataset | None) -> tuple[str | None, dict]:
+    """The calibrated default's samples at the paper's size: (source, {sample: (seeds, global e, interior e)}),
+    from the ``paper_default`` group of the preparation checks (source ``"checks"``) or else from the
+    default's paper-size ensemble (``"ensemble"``, :func:`~liqdem.studies.ensemble.sample_void_ratios`);
+    (None, {}) without either."""
+    if checks is not None and np.any(checks["group"].values == "paper_default"):
+        d = checks.isel(run=np.nonzero(checks["group"].values == "paper_default")[0])
+        return "checks", {s: (d["seed"].values[sel].astype(int), d["void_ratio"].values[sel].astype(float),
+                              d["void_ratio_interior"].values[sel].astype(float))
+                          for s in study.SAMPLES if (sel := d["sample"].values == s).any()}
+    if paper is not None:
+        return "ensemble", sample_void_ratios(paper)
+    return None, {}
+
+
+def paper_size_rows(at_paper: dict) -> list[list[str]]:
+    """Rows (sample, seeds, mean and range of the global e, mean interior e or '–', the paper's e, mean −
+    paper) of :func:`calibrated_at_paper_size`'s samples."""
+    return [[s, ", ".join(str(k) for k in seeds), f"{eg.mean():.4f}", f"{eg.min():.4f}–{eg.max():.4f}",
+             f"{np.nanmean(ei):.4f}" if np.isfinite(ei).any() else "–", f"{study.PAPER_E[s]:.3f}",
+             f"{eg.mean() - study.PAPER_E[s]:+.4f}"] for s, (seeds, eg, ei) in at_paper.items()]
+
+
+def interior_shift(rec: dict, at_paper: dict) -> str:
+    """The interior e of each calibrated sample, seed mean at quick scale → at the paper's size
+    ('UC1 0.690 → 0.685; …'); '' where neither size has one."""
+    out = []
+    for s, (_, _, ei) in at_paper.items():
+        quick = rec["samples"][s].get("e_interior")
+        if np.isfinite(ei).any() and quick is not None:
+            out.append(f"{s} {quick:.3f} → {np.nanmean(ei):.3f}")
+    return "; ".join(out)
+
+
+def calibrated_table(study_rows: list[dict]) -> tuple[list[list[str]], list[str]]:
+    """(rows, header) of :func:`study.table_rows` for calibrated rows: without the distance to the paper's e
+    (matched by construction) and the order of the samples per seed, up to the responses as the paper's."""
+    k = study.TABLE_HEADER.index("distance to the paper's e")
+    return ([t[:k] + t[k + 1:k + 2] for t in study.table_rows(study_rows)],
+            study.TABLE_HEADER[:k] + study.TABLE_HEADER[k + 1:k + 2])
