@@ -10,7 +10,8 @@ import pytest
 import xarray as xr
 
 from liqdem.claims.responses import RESPONSES
-from liqdem.studies import book_glue, ensemble_figures, resistance_curve, robustness_tables, size_tables
+from liqdem.studies import (book_glue, ensemble_figures, outcomes, resistance_curve, robustness_tables,
+                             size_tables)
 
 matplotlib.use("Agg")
 BEYOND = Path(__file__).resolve().parents[1] / "book" / "data" / "beyond"
@@ -66,6 +67,7 @@ def test_the_committed_robustness_file_gives_the_book_s_headline():
     h = robustness_tables.headline(rob)
     assert repr(h["b_resp"]) == "UC1 DDDDD, UC2 QQQQQ, UC3 FQFFF" and repr(h["b_nl"]) == "15 / 12 / 13 / 12 / 15"
     assert robustness_tables.stale({"robustness": rob}) == {}
+    assert outcomes.n_l_span(rob) == "12–15" and outcomes.n_l_span(None) == "–"
 
 
 def test_glue_all_hands_every_value_over_without_display():

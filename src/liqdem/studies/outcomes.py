@@ -152,3 +152,9 @@ def n_l(ds: xr.Dataset | None) -> list:
         return []
     v = ds["cyc_initial_liquefaction_cycle"].values
     return [int(x) if np.isfinite(x) and x > 0 else None for x in v]
+
+
+def n_l_span(ds: xr.Dataset | None) -> str:
+    """The range of N_L over the seeds that liquefied ('12–15'), '–' where none did."""
+    got = [x for x in n_l(ds) if x is not None]
+    return "–" if not got else f"{min(got)}–{max(got)}"
