@@ -198,16 +198,9 @@ def unranked_walls(study_rows: list[dict], best: dict | None) -> list[tuple[dict
             if r["boundary"] == "walls" and r is not best and not ranked(r)]
 
 
-def unranked_walls_note(study_rows: list[dict], best: dict | None) -> str:
-    """The model chapter's sentence on :func:`unranked_walls` ('none' if there are none)."""
-    notes = []
-    for r, d in unranked_walls(study_rows, best):
-        if d is None:
-            notes.append(f"{name(r)}: not run yet")
-        else:
-            notes.append(f"{name(r)}: " + ("denser" if (d < 0).all() else "not denser in every sample")
-                         + " than the chosen row at quick scale (Δe " + " / ".join(f"{x:+.3f}" for x in d) + ")")
-    return "; ".join(notes) or "none"
+def denser(delta: np.ndarray | None) -> bool | None:
+    """Whether a :func:`quick_scale_delta` says denser in every sample (None: not run)."""
+    return None if delta is None else bool((np.asarray(delta) < 0).all())
 
 
 def walls_size_order(study_rows: list[dict]) -> dict | None:
@@ -225,18 +218,6 @@ def walls_size_order(study_rows: list[dict]) -> dict | None:
             "same": [name(r) for r in quick] == [name(r) for r in paper]}
 
 
-def walls_size_order_note(study_rows: list[dict]) -> str:
-    """The model chapter's sentence on :func:`walls_size_order`."""
-    o = walls_size_order(study_rows)
-    if o is None:
-        return "fewer than two walled rows are ranked yet"
-    if o["same"]:
-        return "the walled rows keep their quick-scale order of density at the paper's size (densest first: " \
-            + ", ".join(o["paper"]) + ")"
-    return ("the walled rows do not keep their quick-scale order of density at the paper's size (densest first, "
-            "quick: " + ", ".join(o["quick"]) + "; paper: " + ", ".join(o["paper"]) + ")")
-
-
 def best_on_n_l(study_rows: list[dict]) -> list[dict]:
     """The rows whose UC1-cyclic liquefies within the paper's N_L ± 2 in most of their seeds."""
     return [r for r in study_rows if r["run"] and r["n_l_within"][1] and 2 * r["n_l_within"][0] > r["n_l_within"][1]]
@@ -249,12 +230,19 @@ def best_on_responses(study_rows: list[dict]) -> list[dict]:
                                    if r["run"] and r["response_matches"][1] and r["response_matches"][0] == top]
 
 
-def _fmt_e(v) -> str:
+def fmt_seeds(v, spread) -> str:
+    """The finite values of ``v`` (one per seed) as the book's tables write them: '–' for none, the value
+    (three decimals) for one, ``spread(values)`` for more."""
     v = np.asarray(v, float)
     v = v[np.isfinite(v)]
     if v.size == 0:
         return "–"
-    return f"{v.mean():.3f} [{v.min():.3f}–{v.max():.3f}]" if v.size > 1 else f"{v[0]:.3f}"
+    return spread(v) if v.size > 1 else f"{v[0]:.3f}"
+
+
+def _fmt_e(v) -> str:
+    """'mean [min–max]' over the seeds (:func:`fmt_seeds`)."""
+    return fmt_seeds(v, lambda x: f"{x.mean():.3f} [{x.min():.3f}–{x.max():.3f}]")
 
 
 def _fmt_distance(r: dict) -> str:
@@ -277,14 +265,13 @@ def fmt_n_l(r: dict) -> str:
     return " ".join(fmt_cycle(x) for x in r["n_l"])
 
 
-def behaviour(r: dict) -> str:
-    """A row's observables other than the void ratio, in words: 'walls / length: responses as the
-    paper's 4 of 9, liquefies in 3 of 3 seeds (N_L within 9 ± 2 in 1)'."""
-    m = r["response_matches"]
+def behaviour(r: dict) -> dict:
+    """A row's observables other than the void ratio: ``matches`` (responses as the paper's, of those run),
+    ``liquefied`` (seeds whose UC1-cyclic liquefied) of ``ran`` (seeds it ran) and ``within`` (seeds with
+    N_L within :data:`PAPER_NL` ± 2)."""
     nl = np.asarray(r["n_l"], float)
-    ran = int(np.isfinite(nl).sum())
-    return (f"{name(r)}: responses as the paper's {m[0]} of {m[1]}, liquefies in {int(np.sum(nl > 0))} of {ran} "
-            f"seeds (N_L within {PAPER_NL} ± 2 in {r['n_l_within'][0]})")
+    return {"matches": r["response_matches"], "liquefied": int(np.sum(nl > 0)), "ran": int(np.isfinite(nl).sum()),
+            "within": r["n_l_within"][0]}
 
 
 def mean_n_l(r: dict) -> float:
@@ -299,13 +286,6 @@ def n_l_bracket(study_rows: list[dict]) -> tuple[dict, bool]:
     means = {r["lever_arm"]: mean_n_l(r) for r in study_rows}
     lo_hi = sorted(v for v in means.values() if np.isfinite(v))
     return means, len(lo_hi) == 2 and lo_hi[0] < PAPER_NL < lo_hi[1]
-
-
-def n_l_bracket_note(study_rows: list[dict]) -> str:
-    """The model chapter's sentence on :func:`n_l_bracket`."""
-    means, between = n_l_bracket(study_rows)
-    return (f"the paper's N_L = {PAPER_NL} {'lies' if between else 'does not lie'} between the two readings' "
-            "seed means of N_L (" + ", ".join(f"{a} {v:.1f}" for a, v in means.items()) + ")")
 
 
 def reading_contrast(study_rows: list[dict], a: str, b: str) -> list[dict]:
