@@ -1,24 +1,25 @@
-"""Plot and table helpers shared by the book's chapters.
+"""The book's figures: colours and line styles per test, the label check, and the paper's figures
+drawn from the history files of one data directory.
 
-Every figure of the book is drawn from the history and sample files of one data
-directory (``$LIQDEM_DATA``, default ``<repo>/data/quick``); nothing here holds a
-number from the paper other than what :mod:`liqdem.presets` states.
+Nothing here holds a number from the paper other than what :mod:`liqdem.presets` states.  The tables
+and the glued words are in :mod:`.tables`, the reading of the data in :mod:`.sources`; their names
+are re-exported here, so that a chapter reaches them as ``figures.<name>`` too.
 """
 
 from __future__ import annotations
 
 import json
-import os
-from pathlib import Path
 
 import numpy as np
 import xarray as xr
 
 from .. import claims
 from ..protocols.history import snapshot  # noqa: F401 (the chapters read snapshots through figures)
+from .sources import (MONOTONIC, TESTS, data_dir, load_histories, load_samples,  # noqa: F401 (re-exported)
+                      preparation_stages, repo_root, require_data)
+from .tables import (OUTCOME_STYLE, Plain, claims_table, fmt_value, html_table,  # noqa: F401 (re-exported)
+                     seed_span, short_commit, table1_rows)
 
-TESTS = claims.TESTS
-MONOTONIC = ("UC1", "UC2", "UC3")
 COLORS = {"UC1": "#0072B2", "UC2": "#E69F00", "UC3": "#D55E00", "UC1-cyclic": "#009E73"}
 """Okabe–Ito colours (distinct for the common colour-vision deficiencies), one per test."""
 LINESTYLES = {"UC1": "-", "UC2": "--", "UC3": "-.", "UC1-cyclic": ":"}
@@ -28,27 +29,6 @@ PAPER_STYLE = {"color": "0.35", "ls": (0, (1, 2)), "lw": 1.2}
 """How a value the paper states is drawn on our figures (a thin dotted grey line)."""
 FIGSIZE = (7, 4)
 FIGSIZE_PAIR = (9.5, 4)
-
-
-def repo_root() -> Path:
-    """The repository root (two levels above this package's ``src`` folder)."""
-    return Path(__file__).resolve().parents[3]
-
-
-def data_dir() -> Path:
-    """``$LIQDEM_DATA`` or ``<repo>/data/quick``."""
-    return Path(os.environ.get("LIQDEM_DATA", str(repo_root() / "data" / "quick"))).resolve()
-
-
-def require_data(d=None, tests=TESTS, samples=("UC1", "UC2", "UC3")) -> Path:
-    """The data directory, or a FileNotFoundError listing every missing file (a book build must fail)."""
-    d = data_dir() if d is None else Path(d)
-    need = [d / f"{t}.nc" for t in tests] + [d / f"{s}.sample.nc" for s in samples]
-    missing = [p.name for p in need if not p.exists()]
-    if missing:
-        raise FileNotFoundError(f"data directory {d} lacks {', '.join(missing)}: run "
-                                f"`liqdem run all --scale <scale> --out {d}` (or `make data`) first")
-    return d
 
 
 def label(test: str, ds: xr.Dataset | None = None) -> str:
@@ -124,93 +104,6 @@ def style():
                          "figure.constrained_layout.use": True})
 
 
-def load_histories(d, tests=TESTS) -> dict[str, xr.Dataset]:
-    """The history files of ``tests`` (validated against the schema)."""
-    from ..ncio import read_dataset
-    return {t: read_dataset(Path(d) / f"{t}.nc", "history") for t in tests}
-
-
-def load_samples(d) -> dict[str, xr.Dataset]:
-    out = {}
-    for s in MONOTONIC:
-        with xr.open_dataset(Path(d) / f"{s}.sample.nc") as ds:
-            out[s] = ds.load()
-    return out
-
-
-# --------------------------------------------------------------------------- tables
-
-class Plain:
-    """A string whose text/plain form is itself (no quotes), for MyST-NB ``glue`` of words."""
-
-    def __init__(self, text):
-        self.text = str(text)
-
-    def __repr__(self):
-        return self.text
-
-
-def seed_span(seeds) -> str:
-    """Seeds as the book writes them: "1–5" for a run of consecutive seeds, "1 / 3 / 7" otherwise,
-    "–" for none (sorted, each once)."""
-    s = sorted({int(x) for x in seeds})
-    if not s:
-        return "–"
-    return f"{s[0]}–{s[-1]}" if len(s) > 1 and s == list(range(s[0], s[-1] + 1)) else " / ".join(map(str, s))
-
-
-def table1_rows():
-    """(field, value, unit, meaning) for every field of :class:`liqdem.presets.Table1`, from its declarations."""
-    from ..paramspec import rows
-    from ..presets import TABLE1, Table1
-    return [(name, getattr(TABLE1, name), unit, doc) for name, _, unit, _, doc in rows(Table1)]
-
-
-def html_table(rows, header, escape=True, cls=""):
-    """A small HTML table for notebook output (rendered by MyST-NB) in a container that scrolls sideways
-    when the table is wider than the page; ``cls`` adds CSS classes."""
-    import html as _h
-    from IPython.display import HTML
-    e = _h.escape if escape else (lambda s: s)
-    head = "".join(f"<th>{e(str(h))}</th>" for h in header)
-    body = "".join("<tr>" + "".join(f"<td>{e(str(c))}</td>" for c in r) + "</tr>" for r in rows)
-    return HTML(f'<div class="liqdem-scroll" style="overflow-x:auto"><table class="table liqdem-table {cls}">'
-                f'<thead><tr>{head}</tr></thead><tbody>{body}</tbody></table></div>')
-
-
-OUTCOME_STYLE = {"reproduced": ("✔", "#1a7f37"), "partly": ("≈", "#9a6700"), "not reproduced": ("✘", "#cf222e")}
-
-
-def claims_table(results):
-    """The claims as an HTML table: outcome (symbol and word, coloured), claim, paper, ours."""
-    import html as _h
-    rows = []
-    for r in results:
-        sym, col = OUTCOME_STYLE[r.outcome]
-        badge = f'<span style="color:{col};font-weight:bold;white-space:nowrap">{sym} {_h.escape(r.outcome)}</span>'
-        rows.append([f"{badge}<br><code>{_h.escape(r.claim_id)}</code>", _h.escape(r.paper_statement),
-                     _h.escape(r.our_result)])
-    return html_table(rows, ["outcome and claim", "the paper", "our data"], escape=False, cls="liqdem-claims")
-
-
-def short_commit(c: str) -> str:
-    """First 10 hex digits of a commit, keeping a ``-dirty`` suffix."""
-    c = str(c)
-    return c[:10] + ("-dirty" if c.endswith("-dirty") else "") if len(c) >= 10 else c
-
-
-def fmt_value(v) -> str:
-    if isinstance(v, int) and not isinstance(v, bool):
-        return f"{v:d}"
-    if isinstance(v, float):
-        return f"{v:.6g}"
-    return str(v)
-
-
-def preparation_stages(sample: xr.Dataset) -> list[dict]:
-    return json.loads(sample.attrs.get("preparation_stages", "[]"))
-
-
 # --------------------------------------------------------------------------- figures
 
 def _paper_p0():
@@ -249,6 +142,23 @@ def fig3(hist):
     return fig
 
 
+def fig3_early(hist):
+    """Fig. 3 at a readable scale: the first 10 % of shear strain and p' up to 1.5 p'0, q up to 1.1 times
+    the largest q of the three tests in that range."""
+    from .monotonic import early_limits
+    fig = fig3(hist)
+    a, b = fig.axes
+    p0 = hist["UC1"].attrs["p0"] / 1e3
+    qmax = early_limits(hist, "q") / 1e3
+    a.set_xlim(0, 10)
+    a.set_ylim(0, 1.1 * qmax)
+    b.set_xlim(0, 1.5 * p0)
+    b.set_ylim(0, 1.1 * qmax)
+    a.set_title("(a) stress–strain, γ ≤ 10 %")
+    b.set_title("(b) stress paths, p' ≤ 1.5 p'0")
+    return fig
+
+
 def fig4(hist):
     """Fig. 4: (a) mean and (b) COV of contact normal forces vs γ for UC1, UC2, UC3."""
     import matplotlib.pyplot as plt
@@ -269,6 +179,18 @@ def fig4(hist):
     a.set_xlim(left=0)
     b.set_xlim(left=0)
     a.legend(loc="best")
+    return fig
+
+
+def fig4_early(hist):
+    """Fig. 4 over the first 10 % of shear strain, the mean up to 1.1 times its largest value there."""
+    from .monotonic import early_limits
+    fig = fig4(hist)
+    for ax in fig.axes:
+        ax.set_xlim(0, 10)
+    fig.axes[0].set_ylim(0, 1.1 * early_limits(hist, "fn_mean") * 1e3)
+    fig.axes[0].set_title("(a) mean, γ ≤ 10 %")
+    fig.axes[1].set_title("(b) COV, γ ≤ 10 %")
     return fig
 
 
@@ -366,6 +288,21 @@ def fig_loops(cyc):
     return fig
 
 
+def fig_inertial(cyc, first: int, cap: float):
+    """The inertial number of the cyclic test against time (ms), its cap and the record ``first`` at which
+    a liquefaction criterion is first met (none drawn when it is past the last record)."""
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=FIGSIZE)
+    t = cyc["time"].values * 1e3
+    ax.semilogy(t, cyc["inertial_number"].values, lw=0.8, **line("UC1-cyclic"))
+    ax.axhline(cap, color="k", ls=":", lw=1, label="cap")
+    if first < t.size:
+        ax.axvline(t[first], color="0.5", ls="--", lw=1, label="criterion first met")
+    ax.set(xlabel="time (ms)", ylabel="inertial number I (–)")
+    ax.legend()
+    return fig
+
+
 def fig6(cyc):
     """Fig. 6: (a) mean and (b) COV of f_n through the cycles; reversals at +q_amp marked."""
     import matplotlib.pyplot as plt
@@ -432,4 +369,26 @@ def fig7(hist):
     b.set_ylim(0, ylim)
     b.set(xlabel="COV of f_n (–)", ylabel="mean normal force ⟨f_n⟩ (mN)", title="(b) near the isotropic state")
     a.legend(loc="best", title="● start  ■ end", fontsize=9)
+    return fig
+
+
+def fig_throughput(recs):
+    """Throughput (million particle-steps per second) against N of every benchmarked code, one and two
+    threads, from the records of ``bench/results.json``."""
+    import matplotlib.pyplot as plt
+    from .benchmarks import NAMES, throughput
+    colour = {"liqdem": COLORS["UC1"], "liqdem-walls": COLORS["UC3"], "liggghts": COLORS["UC2"],
+              "yade": COLORS["UC1-cyclic"]}
+    fig, ax = plt.subplots(figsize=FIGSIZE)
+    curves = throughput(recs)
+    for code in ("liqdem", "liqdem-walls", "liggghts", "yade"):
+        for th, ls in ((1, "-"), (2, "--")):
+            if (code, th) in curves:
+                ax.plot(*curves[(code, th)], ls, marker="o", color=colour[code],
+                        label=f"{NAMES.get(code, code)}, {th} thread{'s' if th > 1 else ''}")
+    ax.set_xscale("log")
+    ax.set(xlabel="number of particles N", ylabel="million particle-steps per second",
+           title="throughput against size (flat = cost linear in N)")
+    ax.set_ylim(bottom=0)
+    ax.legend(fontsize=9, ncol=2)
     return fig

@@ -136,3 +136,29 @@ def force_network(hist: dict, tests=("UC3", "UC1")):
             ax.set_ylabel("z, axial (mm)" if col == 0 else "z (mm)", fontsize=9)
             ax.tick_params(labelsize=8)
     return fig
+
+
+def strong_network(ds: xr.Dataset, k: int) -> tuple[int, float]:
+    """(number of strong contacts, f_n > ⟨f_n⟩, in the whole sample at snapshot ``k``; the share of them
+    in % whose branch vector lies within 45° of the axial direction z, 29.3 % for an isotropic network)."""
+    from ..protocols.history import snapshot
+    s = snapshot(ds, k)
+    d = s["branch"][s["fn"] > s["fn"].mean()]
+    return d.shape[0], 100 * float(np.mean(np.abs(d[:, 2]) > np.cos(np.pi / 4) * np.linalg.norm(d, axis=1)))
+
+
+def strong_values(hist: dict) -> dict:
+    """The numbers of the text on the strong network, by glue name: ``strong_<t>_<state>`` (strong
+    contacts) and ``vertical_<t>_<state>`` (% near the vertical) for UC3 before shear, near its peak and
+    at its end and UC1 at the snapshots nearest the same strains; ``fn_drop_UC3``, UC3's mean normal
+    force before shear over that at its end."""
+    k3 = [k for _, k in pick_uc3_states(hist["UC3"])]
+    k1 = nearest_snapshots(hist["UC1"], snapshot_strains(hist["UC3"])[k3])
+    out = {}
+    for t, ks in (("UC3", k3), ("UC1", k1)):
+        for name, k in zip(("before", "peak", "end"), ks):
+            out[f"strong_{t}_{name}"], out[f"vertical_{t}_{name}"] = strong_network(hist[t], k)
+    fn = hist["UC3"]["fn_mean"].values
+    rec = hist["UC3"]["snapshot_record"].values
+    out["fn_drop_UC3"] = float(fn[rec[k3[0]]]) / float(fn[rec[k3[-1]]])
+    return out

@@ -1,0 +1,122 @@
+"""The book's reference tables: the knobs of a case, the files of a build and of the campaigns, the
+runs behind a build, the claims expected not to hold, and what the scales cost.
+
+Each function returns (rows, header) for :func:`.tables.html_table`; sizes in MB, times in minutes.
+"""
+
+from __future__ import annotations
+
+import ast
+import html
+import re
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+
+from .sources import repo_root
+from .tables import short_commit
+
+APPLIES = {"all": "every test", "monotonic": "UC1–UC3", "cyclic": "UC1-cyclic"}
+GRID_DIMS = ("seed", "test", "scale", "lever_arm", "boundary", "initial_solid_fraction", "run")
+"""The dimensions of a campaign file that say what it varies."""
+
+
+def _code(x: str) -> str:
+    return f"<code>{html.escape(x)}</code>"
+
+
+def knob_rows() -> tuple[list[list[str]], list[str]]:
+    """Every knob of :mod:`liqdem.knobs` (HTML cells): its three spellings (Python keyword, command-line
+    flag, campaign key), its allowed range with the user's unit, the tests it applies to and its meaning."""
+    from .. import knobs
+    rows = []
+    for k in knobs.KNOBS:
+        rng = k.user_spec.allowed() + (f" {k.user_unit}" if k.numeric and k.user_unit not in ("", "1") else "")
+        camp = _code(k.campaign) + (" (grid or override)" if k.grid else " (override)") if k.campaign else "–"
+        names = "<br>".join([_code(k.name), _code(k.flag) if k.flag else "–", camp])
+        rows.append([names, html.escape(rng), APPLIES[k.tests], html.escape(k.declared.doc)])
+    return rows, ["knob: Python (presets.case) / command line / campaign", "range", "applies to", "meaning"]
+
+
+def cost_rows(size: xr.Dataset, tts: dict) -> tuple[list[list[str]], list[str]]:
+    """Minutes per scale of the three preparations, the three monotonic tests and UC1-cyclic: the seed
+    medians of ``size.nc`` at ci and quick scale (one thread) and the stages of the paper-scale
+    ``make data`` record ``tts`` (two threads)."""
+    from ..presets import SCALES
+    rows = []
+    for sc in ("ci", "quick"):
+        d = size.sel(scale=sc)
+        prep = d["preparation_wall_s"].sum("size_test").values / 60
+        mono = d["test_wall_s"].sum("size_test").values / 60
+        cyc = d["cyclic_test_wall_s"].values / 60
+        rows.append([sc, f"{SCALES[sc]}", "1", f"{np.median(prep):.0f}", f"{np.median(mono):.0f}",
+                     f"{np.nanmedian(cyc):.0f}" if np.isfinite(cyc).any() else "–"])
+    st = tts["stages"]
+    prep = sum(x["wall_s"] for x in st if x["stage"].startswith("prepare")) / 60
+    mono = sum(x["wall_s"] for x in st if x["stage"].startswith("test UC") and "cyclic" not in x["stage"]) / 60
+    cyc = sum(x["wall_s"] for x in st if "cyclic" in x["stage"]) / 60
+    rows.append(["paper", f"{SCALES['paper']}", "2", f"{prep:.0f}", f"{mono:.0f}", f"{cyc:.0f}"])
+    return rows, ["scale", "particles", "threads", "three preparations (min)", "three monotonic tests (min)",
+                  "UC1-cyclic (min)"]
+
+
+def data_file_rows(d) -> tuple[list[list], list[str]]:
+    """The finished NetCDF files of a data directory (checkpoints and partial files of a run in progress
+    left out): kind, particles, schema version, size (MB) and whether it passes the schema check."""
+    from ..schema import validate_file
+    rows = []
+    for f in sorted(Path(d).glob("*.nc")):
+        if f.name.endswith((".ckpt.nc", ".partial.nc")) or ".tmp-" in f.name:
+            continue
+        problems = validate_file(f)
+        with xr.open_dataset(f) as ds:
+            rows.append([f.name, ds.attrs.get("kind"), ds.attrs.get("n_particles"), ds.attrs.get("schema_version"),
+                         f"{f.stat().st_size / 1e6:.2f}", "valid" if not problems else f"{len(problems)} problems"])
+    return rows, ["file", "kind", "particles", "schema", "size (MB)", "schema check"]
+
+
+def run_rows(hist: dict) -> tuple[list[list], list[str]]:
+    """The runs of a build: per test its scale, particles, e before shear, how it ended, commit and date."""
+    rows = [[t, ds.attrs["scale"], ds.attrs["n_particles"], f"{float(ds.attrs['void_ratio_before_shear']):.4f}",
+             ds.attrs["end_reason"], short_commit(ds.attrs["git_commit"]), ds.attrs["created"]]
+            for t, ds in hist.items()]
+    return rows, ["test", "scale", "particles", "e before shear", "ended by", "git commit", "created"]
+
+
+def beyond_file_rows(d) -> tuple[list[list], list[str]]:
+    """The committed campaign files of ``d``: kind, the dimensions it varies (:data:`GRID_DIMS`), the
+    commit that built it and when (UTC, to the minute)."""
+    rows = []
+    for f in sorted(Path(d).glob("*.nc")):
+        with xr.open_dataset(f) as ds:
+            a = dict(ds.attrs)
+            dims = ", ".join(f"{k} {v}" for k, v in ds.sizes.items() if k in GRID_DIMS)
+        rows.append([f.name, a.get("kind", "?"), dims, short_commit(a.get("git_commit", "?")), str(a.get("created", "?"))[:16]])
+    return rows, ["file", "kind", "grid", "git commit", "created (UTC)"]
+
+
+def xfail_rows(test_file=None) -> tuple[list[list], list[str]]:
+    """The claims the test of the claims expects not to hold, read from its ``XFAIL_<SCALE>`` literals
+    ({claim: (expected outcome, reason)}): scale, claim, expected outcome and reason, for claims that
+    exist."""
+    from .. import claims
+    f = Path(test_file) if test_file else repo_root() / "tests" / "claims" / "test_claims.py"
+    xfail = {}
+    for node in ast.parse(f.read_text()).body:
+        if isinstance(node, ast.Assign) and getattr(node.targets[0], "id", "").startswith("XFAIL"):
+            xfail[node.targets[0].id] = ast.literal_eval(node.value)
+    rows = [[name.removeprefix("XFAIL_").lower(), cid, outcome, why] for name, table in xfail.items()
+            for cid, (outcome, why) in table.items() if cid in claims.ids()]
+    return rows, ["scale", "claim (expected not to hold)", "expected outcome (strict: another fails the run)",
+                  "reason recorded in the test"]
+
+
+def schema_readme(path=None) -> str:
+    """``data_schema/README.md`` as a section of a page: without its title, relative links reduced to
+    their words, every heading one level down."""
+    text = Path(path or repo_root() / "data_schema" / "README.md").read_text()
+    text = text.split("\n", 1)[1]
+    text = re.sub(r"\[([^\]]+)\]\((?!https?:)[^)]+\)", r"\1", text)
+    return re.sub(r"^(#+) ", r"#\1 ", text, flags=re.M)
+

@@ -1,0 +1,73 @@
+"""Is a larger time step safe?  The checks of :mod:`.dt_check` on the committed campaign files, laid out
+as the performance chapter's tables.
+
+Inputs (``book/data/beyond``): ``dt_convergence.nc`` (UC3 and UC1-cyclic at the factors 0.2, 0.3, 0.4,
+seeds 1–3) and its ``dt_convergence_failures.json``, ``dt_convergence_size.nc`` (the monotonic tests at
+0.3, five seeds, ci and quick scale), ``size.nc`` (the same at 0.2) and ``dt_convergence_uc3.nc`` (UC3,
+seeds 6–10, both factors).  The factor f is the step over the stable step (–).
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from ..claims.responses import LETTER
+from . import dt_check
+from .sources import beyond_dir, load_beyond
+from .tables import Plain, seed_span
+
+POOLED_HEADER = ["dt fraction", "seeds", "UC3 response per seed", "seeds that flow", "shift of the fraction that flows",
+                 "verdict"]
+
+
+def convergence(ds) -> dict | None:
+    """The three-seed check of ``dt_convergence.nc``: ``rows`` and ``header`` of its table and
+    ``verdicts`` {factor: True (the same within the seed scatter) / False / None (not complete)} for every
+    factor but the reference; None without the file."""
+    if ds is None:
+        return None
+    dt_rows = dt_check.rows(ds)
+    rows, header = dt_check.table(dt_rows)
+    verdicts = {c["dt_fraction"]: c["safe"] for c in dt_check.compare(dt_rows) if c["dt_fraction"] != dt_check.REFERENCE}
+    return {"rows": rows, "header": header, "verdicts": verdicts}
+
+
+def failures(d=None) -> list[dict]:
+    """The failed cases of the convergence campaign (each with test, seed, dt_fraction and error); none
+    where the record is missing."""
+    f = Path(beyond_dir() if d is None else d) / "dt_convergence_failures.json"
+    return json.loads(f.read_text()) if f.exists() else []
+
+
+def size_tables(size_ref, size_new) -> list[tuple[list, list]] | None:
+    """(rows, header) of :func:`.dt_check.size_claims` for every scale of ``size_new`` that ``size_ref``
+    has too; None without either file."""
+    if size_ref is None or size_new is None:
+        return None
+    return [dt_check.size_claims(size_ref, size_new, str(sc)) for sc in size_new["scale"].values
+            if sc in size_ref["scale"].values]
+
+
+def pooled_uc3(size_ref, size_new, uc3, dt) -> tuple[list[list[str]] | None, dict]:
+    """UC3's response pooled over ten seeds per factor: a row per factor (:data:`POOLED_HEADER`) and
+    ``uc3_flows_<f>`` ("k of n" seeds that flow) by factor; None and no values without a file."""
+    if size_ref is None or size_new is None or uc3 is None:
+        return None, {}
+    # dt_convergence.nc holds seeds 1-3 of both factors again: pooled_responses checks they agree
+    pooled = dt_check.pooled_responses("UC3", [size_ref, size_new, uc3, dt])
+    rows, values = [], {}
+    for r in dt_check.count_shift(pooled, "flows"):
+        f = r["dt_fraction"]
+        ref = f == dt_check.REFERENCE
+        rows.append([f"{f:.1f}", seed_span(r["seeds"]), "".join(LETTER.get(pooled[f][s], "·") for s in r["seeds"]),
+                     f"{r['count']} of {r['n']}", "reference" if ref else f"{r['shift']:+.2f} (tolerance {r['tolerance']:.2f})",
+                     "" if ref else ("the same" if r["within"] else "not the same")])
+        values[f"uc3_flows_{f:.1f}"] = Plain(f"{r['count']} of {r['n']}")
+    return rows, values
+
+
+def load_all() -> dict:
+    """The files of the checks by name (``dt``, ``size_new``, ``size_ref``, ``uc3``), None where missing."""
+    return {"dt": load_beyond("dt_convergence.nc"), "size_new": load_beyond("dt_convergence_size.nc"),
+            "size_ref": load_beyond("size.nc"), "uc3": load_beyond("dt_convergence_uc3.nc")}

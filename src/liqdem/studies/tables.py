@@ -1,0 +1,105 @@
+"""Tables and glued words of the book: HTML tables of rows, and the text forms of numbers.
+
+A chapter builds its rows with the studies' functions and shows them with :func:`html_table`; the
+numbers of its sentences are glued with :func:`glue_all` (MyST-NB ``glue``), words as :class:`Plain`.
+"""
+
+from __future__ import annotations
+
+import html as _html
+
+OUTCOME_STYLE = {"reproduced": ("✔", "#1a7f37"), "partly": ("≈", "#9a6700"), "not reproduced": ("✘", "#cf222e")}
+
+
+class Plain:
+    """A string whose text/plain form is itself (no quotes), for MyST-NB ``glue`` of words."""
+
+    def __init__(self, text):
+        self.text = str(text)
+
+    def __repr__(self):
+        return self.text
+
+    def __eq__(self, other):
+        return isinstance(other, Plain) and other.text == self.text
+
+    def __hash__(self):
+        return hash(self.text)
+
+
+def glue_all(values: dict) -> None:
+    """Glue every ``{name: value}`` for the page's ``{glue:text}`` roles, without displaying it."""
+    from myst_nb import glue
+    for name, value in values.items():
+        glue(name, value, display=False)
+
+
+def say(templates: dict, case, **values) -> Plain:
+    """The chapter's sentence for ``case`` out of its ``templates`` ({case: text with ``{name}`` fields}),
+    filled with ``values``: the study decides the case, the chapter holds the words."""
+    return Plain(templates[case].format(**values))
+
+
+def seed_span(seeds) -> str:
+    """Seeds as the book writes them: "1–5" for a run of consecutive seeds, "1 / 3 / 7" otherwise,
+    "–" for none (sorted, each once)."""
+    s = sorted({int(x) for x in seeds})
+    if not s:
+        return "–"
+    return f"{s[0]}–{s[-1]}" if len(s) > 1 and s == list(range(s[0], s[-1] + 1)) else " / ".join(map(str, s))
+
+
+def table1_rows():
+    """(field, value, unit, meaning) for every field of :class:`liqdem.presets.Table1`, from its declarations."""
+    from ..paramspec import rows
+    from ..presets import TABLE1, Table1
+    return [(name, getattr(TABLE1, name), unit, doc) for name, _, unit, _, doc in rows(Table1)]
+
+
+def html_table(rows, header, escape=True, cls=""):
+    """A small HTML table for notebook output (rendered by MyST-NB) in a container that scrolls sideways
+    when the table is wider than the page; ``cls`` adds CSS classes."""
+    from IPython.display import HTML
+    e = _html.escape if escape else (lambda s: s)
+    head = "".join(f"<th>{e(str(h))}</th>" for h in header)
+    body = "".join("<tr>" + "".join(f"<td>{e(str(c))}</td>" for c in r) + "</tr>" for r in rows)
+    return HTML(f'<div class="liqdem-scroll" style="overflow-x:auto"><table class="table liqdem-table {cls}">'
+                f'<thead><tr>{head}</tr></thead><tbody>{body}</tbody></table></div>')
+
+
+def show(rows, header, missing: str | None = None) -> None:
+    """Display ``rows`` as an :func:`html_table` when there are any; print ``missing`` (if given) when
+    ``rows`` is None (its input not there yet)."""
+    if rows is None:
+        if missing:
+            print(missing)
+        return
+    if rows:
+        from IPython.display import display
+        display(html_table(rows, header))
+
+
+def claims_table(results):
+    """The claims as an HTML table: outcome (symbol and word, coloured), claim, paper, ours."""
+    rows = []
+    for r in results:
+        sym, col = OUTCOME_STYLE[r.outcome]
+        badge = f'<span style="color:{col};font-weight:bold;white-space:nowrap">{sym} {_html.escape(r.outcome)}</span>'
+        rows.append([f"{badge}<br><code>{_html.escape(r.claim_id)}</code>", _html.escape(r.paper_statement),
+                     _html.escape(r.our_result)])
+    return html_table(rows, ["outcome and claim", "the paper", "our data"], escape=False, cls="liqdem-claims")
+
+
+def short_commit(c: str) -> str:
+    """First 10 hex digits of a commit, keeping a ``-dirty`` suffix."""
+    c = str(c)
+    return c[:10] + ("-dirty" if c.endswith("-dirty") else "") if len(c) >= 10 else c
+
+
+def fmt_value(v) -> str:
+    """A parameter's value as the book writes it: integers plainly, floats to six significant digits."""
+    if isinstance(v, int) and not isinstance(v, bool):
+        return f"{v:d}"
+    if isinstance(v, float):
+        return f"{v:.6g}"
+    return str(v)

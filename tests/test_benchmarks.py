@@ -1,0 +1,92 @@
+"""The performance chapter's tables (liqdem.studies.benchmarks, step_checks) on hand-made benchmark
+records and on the committed campaign files."""
+
+import numpy as np
+import pytest
+
+from liqdem.studies import benchmarks as bm
+from liqdem.studies import dt_check, step_checks
+from liqdem.studies.sources import bench_dir
+
+
+def _rec(code, n, th, rate):
+    return {"code": code, "n_particles": n, "threads": th, "particle_steps_per_s": rate, "dt": 4.2e-8, "steps": 100,
+            "wall_s": n * 100 / rate, "peak_rss_mb": 300.0, "clean_runs": 3, "all_runs": 3}
+
+
+RECS = [_rec("liqdem", 13528, 1, 6e6), _rec("liqdem", 13528, 2, 11e6), _rec("liggghts", 13528, 1, 2.5e6),
+        _rec("yade", 13528, 1, 0.5e6), _rec("liqdem-walls", 13528, 1, 5e6), _rec("liqdem", 2000, 1, 7e6),
+        _rec("liqdem", 2000, 2, 6.9e6), _rec("liggghts", 13528, 2, 6e6)]
+TTS = {"stages": [{"stage": "prepare UC1", "n_particles": 13528, "steps": 1000, "wall_s": 60.0},
+                  {"stage": "test UC1", "n_particles": 13528, "steps": 3000, "wall_s": 240.0, "phases": {"shear": 230.2}}],
+       "sum_of_stages_s": 300.0, "make_data_wall_s": 900.0, "steps_total": 4000, "particle_steps_total": 5.5e9}
+
+
+def test_rate_and_headline():
+    assert bm.rate(RECS, "liqdem", 13528, 2) == 11e6 and bm.rate(RECS, "yade", 2000, 1) is None
+    h = bm.headline({"results": {"records": RECS}, "tts": TTS})
+    assert repr(h["perf_vs_liggghts"]) == "2.4" and repr(h["perf_vs_yade"]) == "12" and repr(h["perf_tts"]) == "15"
+    assert bm.tts_minutes({"sum_of_stages_s": 120.0, "make_data_wall_s": None}) == 2.0
+
+
+def test_targets_are_judged_on_their_bounds():
+    rows, values = bm.target_rows(RECS, TTS)
+    got = {r[0]: (r[1], r[2]) for r in rows}
+    assert got["ours ≥ 2 × LIGGGHTS, 1 thread(s), N = 13528"] == ("2.40 ×", "met")
+    assert got["ours ≥ 2 × LIGGGHTS, 2 thread(s), N = 13528"] == ("1.83 ×", "not met")
+    assert got["ours ≥ 10 × YADE, 1 thread(s), N = 13528"] == ("12.0 ×", "met")
+    assert got["walls cost < 10 %, 1 thread(s), N = 13528"] == ("+20 %", "not met")
+    assert got["2-thread speed-up ≥ 1.8, N = 13528"] == ("1.83", "met")
+    assert got["2 threads no slower than 1, N = 2000"] == ("0.99", "not met")
+    assert got["make data SCALE=paper ≤ 12 min (as run)"] == ("15.0 min", "not met")
+    assert got["make data SCALE=paper ≤ 12 min (its particle-steps at the benchmark's 2-thread rate)"] == ("8.3 min", "met")
+    assert got["cost linear in N within 15 % (1 thread(s), N = 2000, 13528)"][1] == "max/min 1.17: not met"
+    assert values["speedup"] == pytest.approx(11 / 6)
+
+
+def test_record_ratio_and_throughput_rows():
+    row = bm.record_rows(RECS[:1])[0]
+    assert row[0] == "liqdem (ours)" and row[6] == "6.00" and row[8] == "3/3"
+    assert bm.ratio_rows([{"n_particles": 2000, "threads": 1, "liqdem_over_liggghts": 2.104, "walls_cost": 0.061}]) == \
+        [[2000, 1, "2.10", "–", "+6 %"]]
+    curves = bm.throughput(RECS)
+    assert curves[("liqdem", 1)] == ([2000, 13528], [7.0, 6.0]) and ("yade", 2) not in curves
+
+
+def test_profile_and_stage_rows():
+    prof = {"records": [{"n_particles": 13528, "threads": t, "pairs": 43000, "contacts": 31000, "particle_steps_per_s": 6e6,
+                         "s": {"step": s, "pair": 0.7 * s, "particle": 0.25 * s, "rest": 1e-5, "rebuild": 0.02,
+                               "measure": 0.03}} for t, s in ((1, 2e-3), (2, 1.25e-3))]}
+    rows, v = bm.profile_rows(prof)
+    assert rows[0][4:8] == ["2.000", "1.400", "0.500", "0.010"] and rows[0][8] == "–"
+    assert v["pf_pair_share"] == pytest.approx(70) and v["pf_sum_share"] == pytest.approx(95)
+    assert v["pf_pair_speedup"] == pytest.approx(1.6) and np.isnan(v["pf_alt1"])
+    assert bm.profile_rows(None) == (None, {})
+    st = bm.stage_rows(TTS)
+    assert st[0][2] == "1,000" and st[0][4] == "–" and st[1][6] == "shear 230"
+    rows, v = bm.tried_rows(TTS, {**TTS, "steps_total": 3000, "sum_of_stages_s": 240.0, "make_data_wall_s": None})
+    assert rows[-1] == ["all stages", "4,000", "3,000", "0.75", "300", "240", "0.80"]
+    assert v == {"tts_tried_min": 4.0, "tts_ref_min": 15.0}
+
+
+def test_the_committed_benchmark_records_load():
+    b = bm.load(bench_dir())
+    assert set(b) == {"results", "profile", "tts", "tried"} and b["results"]["records"]
+    assert len(bm.record_rows(b["results"]["records"])) == len(b["results"]["records"])
+
+
+def test_the_step_checks_on_the_committed_files():
+    f = step_checks.load_all()
+    conv = step_checks.convergence(f["dt"])
+    assert dt_check.REFERENCE not in conv["verdicts"] and len(conv["rows"]) == len(dt_check.rows(f["dt"]))
+    assert step_checks.convergence(None) is None
+    tables_ = step_checks.size_tables(f["size_ref"], f["size_new"])
+    assert len(tables_) == len(set(f["size_new"]["scale"].values) & set(f["size_ref"]["scale"].values))
+    rows, values = step_checks.pooled_uc3(f["size_ref"], f["size_new"], f["uc3"], f["dt"])
+    pooled = dt_check.pooled_responses("UC3", [f["size_ref"], f["size_new"], f["uc3"], f["dt"]])
+    for fr, got in pooled.items():
+        flows = sum(v == "flows" for v in got.values())
+        assert repr(values[f"uc3_flows_{fr:.1f}"]) == f"{flows} of {len(got)}"
+    assert [r[-1] for r in rows if r[0] == f"{dt_check.REFERENCE:.1f}"] == [""]
+    assert step_checks.pooled_uc3(None, None, None, None) == (None, {})
+    assert isinstance(step_checks.failures(), list)

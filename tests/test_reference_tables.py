@@ -1,0 +1,90 @@
+"""The book's reference tables (liqdem.studies.reference_tables) and that every new figure function
+draws a labelled figure from the committed files."""
+
+import matplotlib
+import numpy as np
+import pytest
+import xarray as xr
+
+from liqdem import knobs, presets
+from liqdem.studies import benchmarks as bm
+from liqdem.studies import ensemble_plots, figures, paper_size as ps, preparation_plots, reference_tables as ref
+from liqdem.studies.sources import beyond_dir, load_beyond
+
+matplotlib.use("Agg")
+
+
+def test_knob_rows_spell_every_knob_three_ways():
+    rows, header = ref.knob_rows()
+    assert len(rows) == len(knobs.KNOBS) and len(header) == 4
+    k = knobs.KNOBS[0]
+    assert rows[0][0].startswith(f"<code>{k.name}</code><br>") and rows[0][2] == ref.APPLIES[k.tests]
+
+
+def test_xfail_rows_read_the_literals_of_a_test_file(tmp_path):
+    from liqdem import claims
+    cid = claims.ids()[0]
+    f = tmp_path / "test_x.py"
+    f.write_text(f"XFAIL_QUICK = {{{cid!r}: ('partly', 'too small'), 'no-such-claim': ('partly', 'x')}}\nOTHER = 1\n")
+    rows, header = ref.xfail_rows(f)
+    assert rows == [["quick", cid, "partly", "too small"]] and len(header) == 4
+    assert ref.xfail_rows()[0], "the committed test of the claims lists its expected failures"
+
+
+def test_schema_readme_drops_the_title_and_local_links(tmp_path):
+    f = tmp_path / "README.md"
+    f.write_text("# Title\n## Part\nSee [the schema](schema.json) and [web](https://x.org).\n")
+    assert ref.schema_readme(f) == "### Part\nSee the schema and [web](https://x.org).\n"
+
+
+def test_file_tables(tmp_path):
+    xr.Dataset({"a": ("seed", [1.0, 2.0])}, attrs={"kind": "ensemble", "git_commit": "0123456789abcdef",
+                                                  "created": "2026-12-24T10:11:12+00:00"}).to_netcdf(tmp_path / "e.nc")
+    rows, _ = ref.beyond_file_rows(tmp_path)
+    assert rows == [["e.nc", "ensemble", "seed 2", "0123456789", "2026-12-24T10:11"]]
+    (tmp_path / "run.ckpt.nc").write_text("")        # a run in progress: not listed
+    rows, _ = ref.data_file_rows(tmp_path)
+    assert [r[0] for r in rows] == ["e.nc"] and rows[0][5].endswith("problems")
+    assert len(ref.beyond_file_rows(beyond_dir())[0]) == len(list(beyond_dir().glob("*.nc")))
+    h = {"UC1": xr.Dataset(attrs={"scale": "ci", "n_particles": 1000, "void_ratio_before_shear": 0.75123,
+                                  "end_reason": "axial_strain_max", "git_commit": "abcdef0123456789", "created": "now"})}
+    assert ref.run_rows(h)[0][0] == ["UC1", "ci", 1000, "0.7512", "axial_strain_max", "abcdef0123", "now"]
+
+
+def test_cost_rows_take_seed_medians_and_the_paper_stages():
+    size = load_beyond("size.nc")
+    tts = {"stages": [{"stage": "prepare UC1", "wall_s": 120.0}, {"stage": "test UC1", "wall_s": 300.0},
+                      {"stage": "test UC1-cyclic", "wall_s": 600.0}]}
+    rows, header = ref.cost_rows(size, tts)
+    assert rows[-1] == ["paper", f"{presets.SCALES['paper']}", "2", "2", "5", "10"]
+    prep = size.sel(scale="ci")["preparation_wall_s"].sum("size_test").values / 60
+    assert rows[0][3] == f"{np.median(prep):.0f}" and len(header) == 6
+
+
+@pytest.fixture
+def close_figures():
+    import matplotlib.pyplot as plt
+    yield
+    plt.close("all")
+
+
+def test_the_figures_of_the_committed_files_are_labelled(close_figures):
+    runs = ps.load(beyond_dir())
+    figs = [preparation_plots.phi0_figure(runs["phi0"], runs["phi0_paper"]),
+            ensemble_plots.paper_size_curves(load_beyond("paper_size_default.nc"), load_beyond("paper_size_default_rate.nc")),
+            ensemble_plots.calibration(presets.CALIBRATIONS.get((presets.DEFAULT_BOUNDARY, presets.ROLLING_LEVER_ARM)),
+                                       presets.DEFAULT_BOUNDARY, presets.ROLLING_LEVER_ARM),
+            figures.fig_throughput(bm.load()["results"]["records"])]
+    for fig in figs:
+        assert fig.axes and all(ax.has_data() for ax in fig.axes if ax.get_label() != "<colorbar>")
+        figures.check_labels(fig)
+    assert preparation_plots.phi0_figure(None, None) is None and ensemble_plots.paper_size_curves(None) is None
+
+
+def test_the_sample_figures_of_a_hand_made_sample(close_figures):
+    from tests.test_void_ratios import SAMPLES
+    fig = preparation_plots.void_ratio_stages(SAMPLES)
+    figures.check_labels(fig)
+    assert len(fig.axes[0].lines) == 6        # a marker line and the paper's e per sample
+    fig = preparation_plots.size_distribution(SAMPLES)
+    figures.check_labels(fig)

@@ -1,0 +1,151 @@
+"""The preparation chapter's tables and numbers (liqdem.studies.void_ratios, preparation_rate,
+paper_preparation) on hand-made samples and on the committed campaign files."""
+
+import json
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from liqdem import presets
+from liqdem.studies import paper_preparation as pp
+from liqdem.studies import paper_size as ps
+from liqdem.studies import preparation_checks as pc
+from liqdem.studies import preparation_rate, void_ratios as vr
+from liqdem.studies.sources import beyond_dir, load_beyond
+
+E = {"UC1": 0.75, "UC2": 0.79, "UC3": 0.80}
+
+
+def _sample(s, boundary="walls"):
+    stages = [{"name": "compression_low", "steps": 100, "p": 20e3, "void_ratio": E[s] + 0.01,
+               "unbalanced_force_ratio": 5e-5, "converged": True},
+              {"name": "compression_high", "steps": 50, "p": 100.4e3, "void_ratio": E[s],
+               "unbalanced_force_ratio": 2e-4, "converged": False}]
+    key = {"preparation": {"mu_prep": 0.15, "initial_solid_fraction": 0.45, "boundary": boundary},
+           "material": {"rolling": {"lever_arm": "contact_radius"}}}
+    return xr.Dataset({"radius": ("particle", np.full(10, 0.086e-3))},
+                      attrs={"void_ratio": E[s], "n_particles": 10, "preparation_stages": json.dumps(stages),
+                             "preparation_key": json.dumps(key)})
+
+
+SAMPLES = {s: _sample(s) for s in E}
+HIST = {"UC1": xr.Dataset(attrs={"scale": "quick"})}
+
+
+def _ensemble(e_by_test, seeds=(1, 2)):
+    tests = ["UC1", "UC2", "UC3", "UC1-cyclic"]
+    v = np.array([e_by_test.get(t, [np.nan] * len(seeds)) for t in tests], float)
+    return xr.Dataset({"void_ratio_before_shear": (("test_all", "seed"), v)},
+                      coords={"test_all": tests, "seed": list(seeds)})
+
+
+def test_headline_reads_the_build_and_the_paper_size_means():
+    t = presets.TARGET_VOID_RATIO
+    paper = _ensemble({"UC1": [t["UC1"] - 0.002, t["UC1"] + 0.004], "UC2": [t["UC2"]] * 2, "UC3": [t["UC3"] + 0.02] * 2})
+    h = vr.headline(SAMPLES, HIST, paper)
+    assert repr(h["p_e_build"]) == "0.750 / 0.790 / 0.800" and h["p_n"] == 10 and repr(h["p_scale"]) == "quick"
+    assert repr(h["p_e_paper"]) == f"{t['UC1'] + 0.001:.3f} / {t['UC2']:.3f} / {t['UC3'] + 0.02:.3f}"
+    assert repr(h["p_n_seeds"]) == "2"
+    assert h["p_worst"] == pytest.approx(0.02) and repr(h["p_within"]) == "outside"
+    close = vr.headline(SAMPLES, HIST, _ensemble({s: [t[s] + 0.005] * 2 for s in ("UC1", "UC2", "UC3")}))
+    assert close["p_worst"] == pytest.approx(0.005) and repr(close["p_within"]) == "within"
+
+
+def test_headline_without_all_three_samples_decides_nothing():
+    for paper in (None, _ensemble({"UC1": [0.74, 0.75]})):
+        h = vr.headline(SAMPLES, HIST, paper)
+        assert repr(h["p_e_paper"]) == "–" and np.isnan(h["p_worst"]) and repr(h["p_within"]) == "–"
+
+
+def test_stage_rows_and_reached(monkeypatch):
+    rows = vr.stage_rows(SAMPLES)
+    assert len(rows) == 6 and len(rows[0]) == len(vr.STAGE_HEADER)
+    assert rows[1] == ["UC1", "compression_high", 50, "100.40", "0.7500", "2.0e-04", "NO"]
+    monkeypatch.setattr(vr, "interior_void_ratio", lambda ds: 0.70 if ds.attrs["void_ratio"] < 0.8 else np.nan)
+    rows, values = vr.reached(SAMPLES, HIST)
+    assert rows[0][4:] == ["0.7500", "0.7000", f"{presets.TARGET_VOID_RATIO['UC1']:.3f}",
+                           f"{0.75 - presets.TARGET_VOID_RATIO['UC1']:+.4f}"]
+    assert rows[2][5] == "–"
+    assert values["e_UC2"] == 0.79 and values["de_UC3"] == pytest.approx(0.80 - presets.TARGET_VOID_RATIO["UC3"])
+    assert repr(values["prep_boundary"]) == "walls" and repr(values["prep_lever_arm"]) == "contact_radius"
+
+
+def test_compressions_and_mass_passing():
+    assert vr.compressions(SAMPLES)["UC3"] == [("compression_low", 0.81), ("compression_high", 0.80)]
+    s = xr.Dataset({"radius": ("p", [2.0, 1.0])})            # diameters 2 and 4: masses 8 and 64
+    d, mass, number = vr.mass_passing(s)
+    np.testing.assert_allclose(d, [2.0, 4.0])
+    np.testing.assert_allclose(mass, [8 / 72, 1.0])
+    np.testing.assert_allclose(number, [0.5, 1.0])
+    assert vr.mass_medians(SAMPLES)["d50_UC1"] == pytest.approx(0.172)
+
+
+def test_paper_walls_rows_group_by_lever_arm_and_sample():
+    n = 4
+    checks = xr.Dataset({"group": ("run", ["paper_walls", "paper_walls", "rate", "paper_walls"]),
+                         "sample": ("run", ["UC1", "UC1", "UC1", "UC3"]), "lever_arm": ("run", ["radius"] * n),
+                         "seed": ("run", [1, 2, 1, 1]), "void_ratio": ("run", [0.74, 0.76, 0.9, 0.8]),
+                         "void_ratio_interior": ("run", [0.70, 0.72, 0.9, 0.77]),
+                         "preparation_wall_s": ("run", [60.0, 120.0, 1.0, 30.0])})
+    rows = vr.paper_walls_rows(checks)
+    assert rows[0] == ["UC1", "radius", "1, 2", "0.7500 [0.7400–0.7600]", "0.7100",
+                       f"{presets.TARGET_VOID_RATIO['UC1']:.3f}", f"{0.75 - presets.TARGET_VOID_RATIO['UC1']:+.4f}", "1.5"]
+    assert [r[0] for r in rows] == ["UC1", "UC3"]
+    assert vr.paper_walls_rows(checks.isel(run=[2])) is None and vr.paper_walls_rows(None) is None
+
+
+def test_rate_check_of_the_committed_file_matches_its_pairs():
+    checks = load_beyond("preparation_checks.nc")
+    r = preparation_rate.check(checks)
+    pairs = pc.rate_pairs(checks)
+    assert len(r["pairs"]) == len(pairs) and all(len(x) == len(preparation_rate.PAIR_HEADER) for x in r["pairs"])
+    worst = max(abs(p["de"]) for p in pairs if p["boundary"] == "periodic")
+    assert repr(r["values"]["rate_periodic"]) == f"{worst:.4f}"
+    w = pc.worst_mean_shift(pc.seed_mean_changes(pairs), "walls")
+    assert repr(r["values"]["rate_mean_walls_ok"]) == ("within" if w < pc.RATE_BOUND else "outside")
+    assert r["reading"] in ("rate-free", "rate-dependent")
+    empty = preparation_rate.check(None)
+    assert empty["pairs"] is None and empty["reading"] == "not run"
+    assert repr(empty["values"]["rate_walls"]) == "– (not run yet)"
+
+
+def test_pair_and_group_rows_lay_out_the_shifts():
+    p = {"sample": "UC1", "boundary": "walls", "seed": 1, "inertial_number": 1e-3, "de": 0.002,
+         "e": {1.0: 0.75, 0.5: 0.752, 0.25: 0.751}, "e_interior": {1.0: 0.7, 0.5: 0.71, 0.25: 0.72},
+         "steps_low": {1.0: 100, 0.5: 200, 0.25: 400}}
+    row = preparation_rate.pair_rows([p])[0]
+    assert row[6:] == ["+0.0020", "0.7510 (-0.0010)", "0.7000 → 0.7100 → 0.7200", "100 → 200 → 400"]
+    g = {"sample": "UC1", "boundary": "walls", "seeds": [1, 2], "scatter": 0.003,
+         "shift": {0.5: 0.001}, "sem": {0.5: 0.0005}}
+    rows = preparation_rate.group_rows({False: [g], True: []})
+    assert rows == [["UC1", "walls", 2, "0.0030", "+0.0010 ± 0.0005", "–", "–", "–", "–"]]
+
+
+def test_the_paper_size_preparation_against_the_committed_files():
+    runs = ps.load(beyond_dir())
+    curve, big = runs["phi0"], runs["phi0_paper"]
+    rows, flow = pp.phi0_rows(curve)
+    assert len(rows) == 3 * curve.sizes["initial_solid_fraction"]
+    assert flow["flows"] == any("F" in r[-1] for r in rows if r[1] == "UC3")
+    rows, v = pp.at_paper_size(curve, big)
+    g = big["void_ratio_before_shear"].sel(seed=1, scale="paper")
+    lo = float(g["initial_solid_fraction"].min())
+    assert v["lo_phi"] == lo and v["lo_uc1"] == float(g.sel(test="UC1", initial_solid_fraction=lo))
+    assert v["hi_spread"] == pytest.approx(v["hi_uc3"] - v["hi_uc1"])
+    assert len(rows) == 2 * big.sizes["initial_solid_fraction"]
+    assert repr(v["paper_uc3_max"]).startswith(f"{float(g.sel(test='UC3').max()):.3f}")
+    rows, r = pp.rest_rows(curve, runs["rest"], runs["steps"])
+    assert len(rows) == 2 * (2 + runs["rest"].sizes["rest_speed_ratio"]) and rows[0][-1] == "–"
+    lo_steps = min(np.nanmin(runs["rest"]["rearrangement_steps"].values),
+                   np.nanmin(curve["rearrangement_steps"].sel(initial_solid_fraction=0.4).values))
+    assert repr(r["rest_steps"]).startswith(f"{lo_steps:,.0f} to ")
+    c = pp.phi0_curves(curve)
+    assert len(c["phi0"]) == len(c["global"]["UC3"]) == len(c["shells"])
+
+
+def test_the_paper_size_preparation_without_its_files():
+    assert pp.phi0_rows(None) == (None, {"flow_phi0": "", "flows": False})
+    rows, v = pp.at_paper_size(None, None)
+    assert rows is None and repr(v["offset_g"]) == pp.MISSING and np.isnan(v["lo_phi"])
+    assert pp.rest_rows(None, None, None)[0] is None
