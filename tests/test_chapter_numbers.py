@@ -124,7 +124,7 @@ def test_micromechanics_numbers():
     z = micro.coordination(hist)
     assert z["zm0_UC3"] == 5.0 and z["zmmin_UC1-cyclic"] == 3.0
     s = micro.sliding(hist)
-    assert repr(s["slide_numbers"]).startswith("UC1 30 % sliding and 20 % at the rolling limit; UC2")
+    assert s["slide_UC1"] == pytest.approx(30.0) and s["roll_UC3"] == pytest.approx(20.0)
     assert repr(s["slide_start"]) == "10 %"
     assert float(repr(s["theta_y_radius"])) > float(repr(s["theta_y_cr"])) > 0
 

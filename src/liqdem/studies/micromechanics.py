@@ -65,19 +65,18 @@ def coordination(hist: dict) -> dict:
 
 
 def sliding(hist: dict, lo: float = 2.0, hi: float = 10.0) -> dict:
-    """The fractions of sliding and rolling-limited contacts: ``slide_numbers`` (each monotonic test's mean
-    % over shear strains ``lo``–``hi`` %, "UC1 a % sliding and b % at the rolling limit; …"),
-    ``slide_start`` (UC1's sliding % before shear) and the rolling yield rotations ``theta_y_cr`` and
-    ``theta_y_radius`` (rad) of the contact-radius and radius readings."""
-    parts = []
+    """The fractions of sliding and rolling-limited contacts: ``slide_<t>`` and ``roll_<t>``, each monotonic
+    test's mean % over shear strains ``lo``–``hi`` %; ``slide_start`` (UC1's sliding % before shear) and
+    the rolling yield rotations ``theta_y_cr`` and ``theta_y_radius`` (rad) of the contact-radius and
+    radius readings."""
+    out = {}
     for t in MONOTONIC:
         ds = hist[t]
         g = 100 * ds["shear_strain"].values
         k = (g >= lo) & (g <= hi)
-        parts.append(f"{t} {100 * np.nanmean(ds['sliding_fraction'].values[k]):.0f} % sliding and "
-                     f"{100 * np.nanmean(ds['rolling_yield_fraction'].values[k]):.0f} % at the rolling limit")
+        out[f"slide_{t}"] = 100 * float(np.nanmean(ds["sliding_fraction"].values[k]))
+        out[f"roll_{t}"] = 100 * float(np.nanmean(ds["rolling_yield_fraction"].values[k]))
     k0 = hist["UC1"]["shear_strain"].values <= 0.0
     return {"theta_y_cr": Plain(f"{yield_rotation('contact_radius', 'ri_rj'):.1e}"),
-            "theta_y_radius": Plain(f"{yield_rotation('radius', 'ri_rj'):.1e}"),
-            "slide_numbers": Plain("; ".join(parts)),
+            "theta_y_radius": Plain(f"{yield_rotation('radius', 'ri_rj'):.1e}"), **out,
             "slide_start": Plain(f"{100 * np.nanmean(hist['UC1']['sliding_fraction'].values[k0]):.0f} %")}
