@@ -3,6 +3,7 @@ records and on the committed campaign files."""
 
 import numpy as np
 import pytest
+import xarray as xr
 
 from liqdem.studies import benchmarks as bm
 from liqdem.studies import dt_check, step_checks
@@ -73,13 +74,28 @@ def test_the_committed_benchmark_records_load():
     b = bm.load(bench_dir())
     assert set(b) == {"results", "profile", "tts", "tried"} and b["results"]["records"]
     assert len(bm.record_rows(b["results"]["records"])) == len(b["results"]["records"])
+    said = bm.summary(b)
+    assert said["profiled"] == b["profile"]["date_utc"] and said["wall_min"] == b["tts"]["make_data_wall_s"] / 60
+    assert bm.summary({"profile": None, "tts": None}) == {}
+
+
+def test_tried_outcomes_set_the_run_at_0_3_beside_seed_1_of_the_size_check():
+    size = xr.Dataset({"void_ratio_before_shear": (("size_test", "scale", "seed"), [[[0.7442]], [[0.79]], [[0.8]]]),
+                       "cyclic_initial_liquefaction_cycle": (("scale", "seed"), [[17.0]])},
+                      coords={"size_test": ["UC1", "UC2", "UC3"], "scale": ["paper"], "seed": [1]})
+    tried = {"stages": [{"stage": "test UC1", "void_ratio_before_shear": 0.74514},
+                        {"stage": "test UC1-cyclic", "void_ratio_before_shear": 0.7, "initial_liquefaction_cycle": 18},
+                        {"stage": "prepare UC1"}], "note": "n"}
+    assert bm.tried_outcomes(tried, size) == {"e": "UC1 0.7442 -> 0.7451", "n_l": "; N_L 17 -> 18", "tried_note": "n"}
+    assert bm.tried_outcomes(None, size) == {}
 
 
 def test_the_step_checks_on_the_committed_files():
     f = step_checks.load_all()
     conv = step_checks.convergence(f["dt"])
     assert dt_check.REFERENCE not in conv["verdicts"] and len(conv["rows"]) == len(dt_check.rows(f["dt"]))
-    assert step_checks.convergence(None) is None
+    assert step_checks.convergence(None) == {"rows": None, "header": [], "verdicts": {}}
+    assert step_checks.size_tables(None, f["size_new"]) == []
     tables_ = step_checks.size_tables(f["size_ref"], f["size_new"])
     assert len(tables_) == len(set(f["size_new"]["scale"].values) & set(f["size_ref"]["scale"].values))
     rows, values = step_checks.pooled_uc3(f["size_ref"], f["size_new"], f["uc3"], f["dt"])

@@ -34,9 +34,11 @@ def test_html_table_escapes_and_scrolls():
 
 
 def test_show_prints_the_missing_line_only_without_rows(capsys):
-    tables.show(None, ["x"], "not there yet")
-    tables.show([], ["x"], "never printed")
+    tables.show(None, ["x"], "not there yet", "never {a}")
+    tables.show([], ["x"], "never printed", "never {a}")
     assert capsys.readouterr().out == "not there yet\n"
+    tables.show([[1]], ["x"], "never printed", "a = {a:.1f}", a=2)
+    assert capsys.readouterr().out.endswith("a = 2.0\n")
 
 
 def test_short_commit_and_values():

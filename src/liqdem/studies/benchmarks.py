@@ -188,14 +188,30 @@ def tried_rows(tts: dict | None, tried: dict | None) -> tuple[list[list[str]] | 
     return rows, {"tts_tried_min": tts_minutes(tried), "tts_ref_min": tts_minutes(tts)}
 
 
-def tried_outcomes(tried: dict, size) -> dict:
+def tried_outcomes(tried: dict | None, size) -> dict:
     """What the run at 0.3 gave against seed 1 of ``size.nc``'s paper scale (the run at 0.2, equal bit for
-    bit to it): ``e`` [(test, e at 0.2, e at 0.3)] before shear, and ``n_l`` (N_L at 0.2, at 0.3) or None."""
+    bit to it): ``e`` ("UC1 e at 0.2 -> e at 0.3, …", 4 decimals, before shear), ``n_l`` ("; N_L a -> b", ""
+    without the cyclic test) and the record's note (``tried_note``); empty without the records."""
+    if tried is None or size is None:
+        return {}
     ref = size.sel(scale="paper", seed=1)
     got = {r["stage"][5:]: r for r in tried["stages"] if r["stage"].startswith("test ") and "void_ratio_before_shear" in r}
-    e = [(t, float(ref["void_ratio_before_shear"].sel(size_test=t)), got[t]["void_ratio_before_shear"])
-         for t in ("UC1", "UC2", "UC3") if t in got]
-    n_l = ((float(ref["cyclic_initial_liquefaction_cycle"]), got["UC1-cyclic"]["initial_liquefaction_cycle"])
-           if "UC1-cyclic" in got else None)
-    return {"e": e, "n_l": n_l}
+    e = ", ".join(f"{t} {float(ref['void_ratio_before_shear'].sel(size_test=t)):.4f} -> "
+                  f"{got[t]['void_ratio_before_shear']:.4f}" for t in ("UC1", "UC2", "UC3") if t in got)
+    n_l = (f"; N_L {float(ref['cyclic_initial_liquefaction_cycle']):.0f} -> {got['UC1-cyclic']['initial_liquefaction_cycle']}"
+           if "UC1-cyclic" in got else "")
+    return {"e": e, "n_l": n_l, "tried_note": tried.get("note", "")}
 
+
+def summary(b: dict) -> dict:
+    """The lines under the tables: ``profiled`` (the profile's date), and of the paper-scale record
+    ``sum_min`` and ``wall_min`` (minutes, the sum of its stages and make data as a whole), ``nproc``,
+    ``date`` and ``tts_note``; a key is missing where its record is."""
+    out = {}
+    if b["profile"]:
+        out["profiled"] = b["profile"]["date_utc"]
+    t = b["tts"]
+    if t:
+        out.update(sum_min=t["sum_of_stages_s"] / 60, wall_min=t["make_data_wall_s"] / 60, nproc=t["nproc"],
+                   date=t["date_utc"], tts_note=t.get("note", ""))
+    return out

@@ -21,12 +21,12 @@ POOLED_HEADER = ["dt fraction", "seeds", "UC3 response per seed", "seeds that fl
                  "verdict"]
 
 
-def convergence(ds) -> dict | None:
+def convergence(ds) -> dict:
     """The three-seed check of ``dt_convergence.nc``: ``rows`` and ``header`` of its table and
     ``verdicts`` {factor: True (the same within the seed scatter) / False / None (not complete)} for every
-    factor but the reference; None without the file."""
+    factor but the reference; ``rows`` None and no verdicts without the file."""
     if ds is None:
-        return None
+        return {"rows": None, "header": [], "verdicts": {}}
     dt_rows = dt_check.rows(ds)
     rows, header = dt_check.table(dt_rows)
     verdicts = {c["dt_fraction"]: c["safe"] for c in dt_check.compare(dt_rows) if c["dt_fraction"] != dt_check.REFERENCE}
@@ -40,11 +40,11 @@ def failures(d=None) -> list[dict]:
     return json.loads(f.read_text()) if f.exists() else []
 
 
-def size_tables(size_ref, size_new) -> list[tuple[list, list]] | None:
+def size_tables(size_ref, size_new) -> list[tuple[list, list]]:
     """(rows, header) of :func:`.dt_check.size_claims` for every scale of ``size_new`` that ``size_ref``
-    has too; None without either file."""
+    has too; none without either file."""
     if size_ref is None or size_new is None:
-        return None
+        return []
     return [dt_check.size_claims(size_ref, size_new, str(sc)) for sc in size_new["scale"].values
             if sc in size_ref["scale"].values]
 

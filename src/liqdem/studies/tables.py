@@ -67,9 +67,9 @@ def html_table(rows, header, escape=True, cls=""):
                 f'<thead><tr>{head}</tr></thead><tbody>{body}</tbody></table></div>')
 
 
-def show(rows, header, missing: str | None = None) -> None:
-    """Display ``rows`` as an :func:`html_table` when there are any; print ``missing`` (if given) when
-    ``rows`` is None (its input not there yet)."""
+def show(rows, header, missing: str | None = None, note: str | None = None, **values) -> None:
+    """Display ``rows`` as an :func:`html_table` when there are any, then print ``note`` filled with
+    ``values`` (if given); print ``missing`` (if given) when ``rows`` is None (its input not there yet)."""
     if rows is None:
         if missing:
             print(missing)
@@ -77,6 +77,8 @@ def show(rows, header, missing: str | None = None) -> None:
     if rows:
         from IPython.display import display
         display(html_table(rows, header))
+        if note:
+            print(note.format(**values))
 
 
 def claims_table(results):
