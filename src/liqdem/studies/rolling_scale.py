@@ -1,0 +1,83 @@
+"""The rolling-limit map of ``book/campaigns/rolling_scale.md`` as the book shows it: the table of the
+flow boundary and the rule's μ_prep per s, N_L per s from stage B, and the figure of e_b against s with
+the band.  The analysis itself (fits, band, s*) is :mod:`.flow_boundary`."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..campaign import liquefied_n_l
+from .flow_boundary import OTHER_READING
+
+MAP_HEADER = ["s", "UC3 cases flowing", "e_b, interior (exact volume)", "width w", "e_b, global",
+              "μ_prep UC1 / UC2 / UC3 (rule)", "N_L per seed (stage B)"]
+
+
+def _e(b) -> str:
+    return f"{b.e_b:.4f}" if b.inside else f"beyond the sweep ({b.side})"
+
+
+def n_l_per_scale(files) -> dict:
+    """{s: N_L per seed (−1: none within the cycle limit, NaN: not done)} from stage B's combined files
+    (UC1-cyclic, one ``rolling_limit_scale`` value each, or several)."""
+    out = {}
+    for ds in files:
+        d = ds.sel(test="UC1-cyclic") if "test" in ds.dims else ds
+        d = d.sel(scale=d["scale"].values[0]) if "scale" in d.dims else d
+        for s in np.atleast_1d(d["rolling_limit_scale"].values):
+            r = d.sel(rolling_limit_scale=s) if "rolling_limit_scale" in d.dims else d
+            r = r.squeeze()
+            nl = np.where(np.atleast_1d(r["status"].values) == 0,
+                          np.atleast_1d(r["initial_liquefaction_cycle"].values).astype(float), np.nan)
+            out[float(s)] = nl
+    return out
+
+
+def median_n_l(n_l) -> float:
+    """The median N_L of the seeds that liquefied (NaN if none did)."""
+    v = liquefied_n_l(n_l)
+    return float(np.median(v)) if v.size else math.nan
+
+
+def map_table(outcome: dict, mu_prep: dict, n_l: dict | None = None) -> tuple[list[list[str]], list[str]]:
+    """(rows, header) of the map: per s of ``outcome`` (:func:`.flow_boundary.rule_outcome`) the flowing
+    count, the interior and global boundary, the rule's μ_prep per sample (``mu_prep``:
+    :func:`.flow_boundary.mu_prep_per_scale`; "beyond" where the target lies outside the sweep) and
+    N_L per seed (``n_l``: :func:`n_l_per_scale`; "–" where stage B has not run)."""
+    rows = []
+    for r in outcome["rows"]:
+        s, i, g = r["s"], r["interior"], r["global"]
+        m = mu_prep.get(s, {})
+        mus = " / ".join("beyond" if not math.isfinite(m.get(k, math.nan)) else f"{m[k]:.3f}"
+                         for k in ("UC1", "UC2", "UC3"))
+        nl = (n_l or {}).get(s)
+        nl_text = "–" if nl is None else " ".join("–" if not math.isfinite(x) else ("none" if x <= 0 else f"{int(x)}")
+                                                  for x in nl)
+        rows.append([f"{s:g}", f"{i.n_flow} of {i.n}", _e(i), f"{i.w:.4f}" if i.inside else "–", _e(g), mus, nl_text])
+    return rows, list(MAP_HEADER)
+
+
+def fig_flow_boundary(outcome: dict):
+    """e_b (interior, exact volume) against s on a log axis, with the band of the rule (the default's UC2
+    and UC3 interior e at the paper's size, and its middle) and the other reading's range."""
+    import matplotlib.pyplot as plt
+    from . import figures
+    pts = [(r["s"], r["interior"].e_b) for r in outcome["rows"] if r["interior"].inside]
+    fig, ax = plt.subplots(figsize=figures.FIGSIZE)
+    lo, hi = sorted(outcome["edges"])
+    ax.axhspan(lo, hi, color="#0072B2", alpha=0.18, label="band: UC2 – UC3 interior e at 13 528 (default)")
+    ax.axhline(outcome["pick"]["middle"], color="#0072B2", lw=1, label="its middle (the rule's target)")
+    ax.axhspan(*OTHER_READING, color="0.6", alpha=0.25, hatch="//", label="the other reading of e (item 7)")
+    if pts:
+        s, e = zip(*pts)
+        ax.plot(s, e, "o-", color="#D55E00", label="flow boundary e_b (quick, 3 seeds × 4 μ_prep)")
+    ax.set_xscale("log")
+    ax.set_xticks([r["s"] for r in outcome["rows"]], [f"{r['s']:g}" for r in outcome["rows"]])
+    ax.minorticks_off()
+    ax.set_xlabel("rolling-limit factor s (1 = the default)")
+    ax.set_ylabel("interior void ratio e (inset 2 d50)")
+    ax.legend(fontsize=8, loc="best")
+    figures.check_labels(fig)
+    return fig

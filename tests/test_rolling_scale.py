@@ -1,0 +1,47 @@
+"""liqdem.studies.rolling_scale: the map's table, N_L per s and the figure, on hand-made and committed files."""
+
+import math
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from liqdem.studies import flow_boundary, rolling_scale
+
+
+def _band(e2, e3):
+    dims = ("test", "seed", "scale")
+    e_i = np.array([e2, e3])[:, :, None]
+    return xr.Dataset({"void_ratio_interior_2d50": (dims, e_i), "void_ratio_before_shear": (dims, e_i + 0.05),
+                       "status": (dims, np.zeros(e_i.shape, np.int8))},
+                      coords={"test": ["UC2", "UC3"], "seed": [1, 2, 3], "scale": ["paper"]})
+
+
+def _cyclic(s, n_l, status=None):
+    v = np.asarray(n_l, float)[None, :, None, None]
+    st = np.zeros(v.shape, np.int8) if status is None else np.asarray(status, np.int8)[None, :, None, None]
+    dims = ("test", "seed", "scale", "rolling_limit_scale")
+    return xr.Dataset({"initial_liquefaction_cycle": (dims, v), "status": (dims, st)},
+                      coords={"test": ["UC1-cyclic"], "seed": [1, 2, 3], "scale": ["quick"], "rolling_limit_scale": [s]})
+
+
+def test_n_l_per_scale_masks_cases_not_done_and_the_median_skips_seeds_without_liquefaction():
+    got = rolling_scale.n_l_per_scale([_cyclic(0.25, [5, 7, 6]), _cyclic(1.0, [14, -1, 99], status=[0, 0, 2])])
+    assert list(got) == [0.25, 1.0]
+    assert got[0.25].tolist() == [5, 7, 6] and got[1.0][:2].tolist() == [14, -1] and math.isnan(got[1.0][2])
+    assert rolling_scale.median_n_l(got[0.25]) == 6 and rolling_scale.median_n_l(got[1.0]) == 14
+    assert math.isnan(rolling_scale.median_n_l([-1, -1]))
+
+
+def test_the_map_table_on_the_committed_map():
+    from liqdem.studies.sources import repo_root
+    m = xr.load_dataset(repo_root() / "book" / "data" / "beyond" / "rolling_scale_map.nc")
+    out = flow_boundary.rule_outcome(m, _band([0.73, 0.735, 0.74], [0.74, 0.745, 0.75]))
+    mu = flow_boundary.mu_prep_per_scale([m], {"UC1": 0.7846, "UC2": 0.8262, "UC3": 0.8358})
+    rows, header = rolling_scale.map_table(out, mu, {0.25: np.array([5.0, -1.0, np.nan])})
+    assert len(header) == len(rows[0]) and [r[0] for r in rows] == ["0.25", "0.4", "0.6", "1"]
+    assert rows[0][1] == "5 of 12" and rows[0][2] == f"{out['rows'][0]['interior'].e_b:.4f}"
+    assert rows[0][6] == "5 none –" and rows[1][6] == "–"
+    assert rows[3][5].startswith("beyond / ")                  # UC1's target lies denser than the sweep at s = 1
+    fig = rolling_scale.fig_flow_boundary(out)
+    assert fig.axes[0].get_xscale() == "log" and fig.axes[0].get_ylabel()
