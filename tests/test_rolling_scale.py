@@ -45,3 +45,16 @@ def test_the_map_table_on_the_committed_map():
     assert rows[3][5].startswith("beyond / ")                  # UC1's target lies denser than the sweep at s = 1
     fig = rolling_scale.fig_flow_boundary(out)
     assert fig.axes[0].get_xscale() == "log" and fig.axes[0].get_ylabel()
+
+
+def test_stage_b_specs_are_valid_campaign_specs_at_the_rules_mu_prep(tmp_path):
+    from liqdem.campaign.spec import load_spec
+    specs = rolling_scale.stage_b_specs({0.25: {"UC1": 0.17391, "UC3": 0.3}, 1.0: {"UC1": 0.1561}})
+    assert sorted(specs) == ["rolling_scale_cyclic_s0p25.yaml", "rolling_scale_cyclic_s1.yaml"]
+    for name, text in specs.items():
+        (tmp_path / name).write_text(text)
+    spec = load_spec(tmp_path / "rolling_scale_cyclic_s0p25.yaml")
+    assert spec.n_cases == 3 and spec.grid["mu_prep"] == (0.1739,) and spec.grid["rolling_limit_scale"] == (0.25,)
+    assert spec.grid["test"] == ("UC1-cyclic",) and spec.overrides["dt_fraction"] == 0.2
+    with pytest.raises(ValueError, match="beyond the sweep at s = 0.6"):
+        rolling_scale.stage_b_specs({0.6: {"UC1": math.nan}})
