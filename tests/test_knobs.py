@@ -39,11 +39,11 @@ def test_a_value_outside_a_knob_s_range_is_refused_everywhere_with_the_same_rang
         with pytest.raises(ParameterError) as e:      # campaign spec, the knob's unit
             parse_spec({"name": "x", "out": "o", "grid": {"test": [_test_of(k)]}, "overrides": {k.campaign: bad}})
         assert f"overrides.{k.campaign}" in str(e.value) and rng in str(e.value)
-    if k.flag:                                        # command line, the knob's unit
-        from liqdem.preflight import check_options
+    if k.flag:                                        # command line, the knob's unit: checked by the case it builds
+        from liqdem.cli import _case
         ns = build_parser().parse_args(["run", _test_of(k), "--out", "o", k.flag, str(bad)])
         with pytest.raises(ParameterError) as e:
-            check_options(ns, 1)
+            _case(ns, _test_of(k))
         assert k.flag in str(e.value) and rng in str(e.value)
 
 

@@ -73,22 +73,9 @@ class PreparationWarning(UserWarning):
 
 
 def check_case(c: Case) -> Case:
-    """Refuse (:class:`~liqdem.params.ParameterError`, one line) a resolved case outside what the model
-    supports: its seed, p'0 and μ_prep by their knobs' ranges (:mod:`liqdem.knobs`), μ_prep above the
-    test's friction μ_final, a cyclic amplitude above 10 p'0 (CSR > 5).  Returns ``c``."""
-    from . import knobs
-    from .params import ParameterError
-    from .preflight import Q_AMP_MAX_OVER_P0
-    knobs.check("seed", c.seed)
-    knobs.check("p0", c.preparation.p_high)
-    knobs.check("mu_prep", c.preparation.mu_prep)
-    if c.preparation.mu_prep > c.preparation.mu_final:
-        raise ParameterError(f"mu_prep = {c.preparation.mu_prep!r} is above mu_final = {c.preparation.mu_final:g}: "
-                             "the method lowers the friction below the test's to make the sample denser")
-    if c.cyclic is not None and c.cyclic.q_amplitude > Q_AMP_MAX_OVER_P0 * c.preparation.p_high:
-        raise ParameterError(f"q_amp = {c.cyclic.q_amplitude / 1e3:g} kPa is above {Q_AMP_MAX_OVER_P0:g} p'0 = "
-                             f"{Q_AMP_MAX_OVER_P0 * c.preparation.p_high / 1e3:g} kPa (CSR <= {Q_AMP_MAX_OVER_P0 / 2:g}): "
-                             "no sample carries it")
+    """``c``: kept for callers of earlier versions.  A case is checked once, when it is made
+    (:class:`~liqdem.presets.Case`: by its knobs' ranges where the values are read, and by
+    :func:`~liqdem.presets.check_rules`), so nothing is left to check here."""
     return c
 
 
@@ -193,7 +180,6 @@ def prepare_case(c: Case, path, progress=None, reuse=True):
     (in the main thread) stops it at the next check of a stage (:func:`liqdem.ncio.interrupts_deferred`).
     """
     path = Path(path)
-    check_case(c)
     key = sample_key(c)
     if reuse:
         ds = _reusable(c, path, key)
@@ -273,7 +259,6 @@ def run_case(c: Case, out_dir, *, resume=False, restart=False, restart_on_mismat
     decision of the test, never inside a write, so the last checkpoint stays whole and resumes
     (:func:`liqdem.ncio.interrupts_deferred`; a second Ctrl-C stops at once).
     """
-    check_case(c)
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     out = out_dir / f"{c.test_id}.nc"

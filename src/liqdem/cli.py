@@ -28,8 +28,8 @@ from .params import (LEVER_ARM_READINGS, ROLLING_RADIUS_READINGS, Integration, M
                      RollingResistance)
 from .paramspec import default, text_table
 from .preflight import check_options, check_output_dir, check_output_file
-from .presets import (CALIBRATIONS, DEFAULT_BOUNDARY, DEFAULT_MU_PREP_SOURCE, MU_PREP, SAMPLES, TESTS,
-                      CyclicConfig, MonotonicConfig, PreparationConfig, calibrated_mu_prep, case)
+from .presets import (CALIBRATIONS, DEFAULT_BOUNDARY, DEFAULT_MU_PREP_SOURCE, DEFAULT_SCALE, DEFAULT_SEED, MU_PREP,
+                      SAMPLES, TESTS, CyclicConfig, MonotonicConfig, PreparationConfig, calibrated_mu_prep, resolve)
 from .protocols.history import CheckpointError, CheckpointWarning, checkpoint_paths, remove_partial
 from .schema import SCHEMA_VERSION, SchemaError, open_checked, validate_file
 from .simulation import NumericalInstability
@@ -44,20 +44,27 @@ EPILOG = """examples:
   liqdem export data/ci/UC3.nc --format vtk --out vis   # ParaView: open vis/UC3_particles.pvd
 """
 
-CAMPAIGN_EPILOG = """example SPEC (campaign.yaml):
+
+def _campaign_epilog() -> str:
+    """The example of ``liqdem campaign --help``, its lists of names from the knob table (:mod:`liqdem.knobs`)."""
+    grid, overrides = knobs.campaign_names_text(70)
+    indent = (lambda text: text.replace("\n", "\n    "))
+    return f"""example SPEC (campaign.yaml):
   name: uc1_cyclic_csr
   out: runs/uc1_cyclic_csr        # relative to the SPEC file's directory
   samples: runs/samples           # optional: shared sample folder (default OUT/samples)
-  grid:                           # lists for any of: test, seed, scale, q_amp_kpa, mu_prep, boundary, lever_arm,
-                                  # dt_fraction
+  grid:
     test: [UC1-cyclic]
     seed: [1, 2, 3]
     scale: [ci]
     q_amp_kpa: [40, 50, 60]       # CSR = q_amp / (2 p0)
-  overrides:                      # optional: max_cycles, axial_strain_max, n_particles, p0_kpa, lever_arm,
-                                  # boundary, mu_prep_source, initial_solid_fraction, wall_friction,
-                                  # cyclic_inertial_number, dt_fraction
+  overrides:                      # optional, fixed for every case
     max_cycles: 20
+
+grid names (lists of values; the others take their default):
+    {indent(grid)}
+override names (one value each):
+    {indent(overrides)}
 
 the same in TOML (campaign.toml):
   name = "uc1_cyclic_csr"
@@ -76,6 +83,10 @@ the same in TOML (campaign.toml):
 """
 
 
+CAMPAIGN_EPILOG = _campaign_epilog()
+"""The example of ``liqdem campaign --help``."""
+
+
 PREPARATION_KNOBS = ("scale", "seed", "n_particles", "mu_prep", "mu_prep_source", "initial_solid_fraction",
                      "boundary", "wall_friction", "rearrangement", "rest_speed_ratio", "p0", "lever_arm",
                      "rolling_radius", "dt_fraction", "preparation_inertial_number", "stage_timing",
@@ -90,9 +101,8 @@ def _common(p):
     cal = calibrated_mu_prep(rec) if rec else {}
     readings = "; ".join(f"{k}: {v}" + (f", here {ROLLING_LENGTH * 1e6:g} µm" if k == "length" else "")
                          for k, v in LEVER_ARM_READINGS.items())
-    defaults = {"scale": "quick", "seed": 1, "lever_arm": ROLLING_LEVER_ARM, "boundary": DEFAULT_BOUNDARY,
-                "mu_prep_source": DEFAULT_MU_PREP_SOURCE, "rolling_radius": ROLLING_RADIUS}
     texts = {
+        "scale": (DEFAULT_SCALE, ""), "seed": (str(DEFAULT_SEED), ""), "mu_prep_source": (DEFAULT_MU_PREP_SOURCE, ""),
         "mu_prep": ("the sample's value calibrated for the boundary and lever arm, for "
                     f"{DEFAULT_BOUNDARY}/{ROLLING_LEVER_ARM}: " + ", ".join(f"{k} {v:.4g}" for k, v in cal.items())
                     + "; the paper's are " + ", ".join(f"{k} {v:g}" for k, v in MU_PREP.items()),
@@ -114,7 +124,7 @@ def _common(p):
         "dt_fraction": (f"{default(Integration, 'dt_fraction'):g}, the step of the committed campaign files of "
                         "book/data/beyond", ""),
     }
-    knobs.add_options(p, PREPARATION_KNOBS, defaults, texts)
+    knobs.add_options(p, PREPARATION_KNOBS, texts=texts)
     p.add_argument("--threads", type=int, default=None,
                    help="numba threads (default: NUMBA_NUM_THREADS, but 1 below 3000 particles)")
     p.add_argument("--quiet", action="store_true", help="no progress bars")
@@ -213,10 +223,10 @@ def _bar(quiet, total, desc, unit):
 
 
 def _case(args, test):
-    """The case of ``test`` with the knob options of ``args`` (each checked against its range)."""
-    kw = knobs.case_kwargs_of_args(args, PREPARATION_KNOBS + (TEST_KNOBS if hasattr(args, "q_amp") else ()))
-    scale, seed = kw.pop("scale"), kw.pop("seed")
-    return case(test, scale, seed, **kw)
+    """The case of ``test`` with the knob options of ``args``, each checked once against its range, in the
+    option's unit (:func:`liqdem.knobs.given_of_args`), and resolved (:func:`liqdem.presets.resolve`)."""
+    given = knobs.given_of_args(args, PREPARATION_KNOBS + (TEST_KNOBS if hasattr(args, "q_amp") else ()))
+    return resolve({"test_id": knobs.Given(test, "test"), **given})
 
 
 def _prep_progress(quiet, label):
@@ -236,7 +246,8 @@ def _prep_progress(quiet, label):
 
 
 def _preflight(args):
-    """Check every option before any work; applies --threads."""
+    """Check the options that are no knob before any work (the knobs: by the case they build); applies
+    --threads."""
     check_options(args, numba.config.NUMBA_NUM_THREADS)
     if getattr(args, "threads", None) is not None:
         api.THREADS = args.threads
@@ -312,11 +323,11 @@ def _up_to_date(out: Path, c) -> bool:
 
 
 def _cases(args, tests):
-    """Every case asked for, built (and so validated) before any of them runs."""
+    """Every case asked for, built (and so checked, once) before any of them runs."""
     cases = {}
     for t in tests:
         try:
-            cases[t] = api.check_case(_case(args, t))
+            cases[t] = _case(args, t)
         except ParameterError as exc:
             raise ParameterError(f"{t}: {exc}" + (" (run all includes it; run the tests one by one)"
                                                   if args.test == "all" else "")) from None

@@ -4,17 +4,21 @@ A :class:`Knob` names one argument of :func:`liqdem.presets.case` and the parame
 (``owner.field``, declared with :func:`liqdem.paramspec.param`: unit, allowed values, meaning).  The
 table :data:`KNOBS` drives every entry point, so each range is stated in one place:
 
-* :func:`liqdem.presets.case` checks every knob it is given (:func:`check`);
-* the command line gets one option per knob with a ``flag`` (:func:`add_options`, :func:`case_kwargs_of_args`),
+* :func:`liqdem.presets.case` (the Python API) checks every knob it is given (:func:`check`);
+* the command line gets one option per knob with a ``flag`` (:func:`add_options`, :func:`given_of_args`),
   its help text from the declaration and its range in the option's unit;
 * a campaign spec accepts the knobs with a ``campaign`` name as overrides and, where ``grid``, as grid
-  names (:func:`check_campaign`, :func:`campaign_case_kwargs`).
+  names (:func:`check_campaign`, :func:`campaign_given`).
+
+Each entry point checks a value once, where it reads it, and hands it on as :class:`Given` (checked, in SI,
+with the user's name for it) to :func:`liqdem.presets.resolve`, which builds the case without checking it
+again.
 
 A knob's range is the declared one, narrowed where the model supports less (``supported``, with the
 reason in ``why``: the evidence is in :mod:`liqdem.preflight`'s docstring).  Values are given in SI
 units to :func:`~liqdem.presets.case` and in the knob's ``unit`` (×``scale`` = SI) on the command line
-and in a campaign.  Cross-knob rules (an amplitude against p'0, wall friction without walls) stay with
-the function that resolves the case.
+and in a campaign.  Cross-knob rules (an amplitude against p'0, wall friction without walls) are the
+resolved case's (:class:`liqdem.presets.Case`), stated once there.
 """
 
 from __future__ import annotations
@@ -38,6 +42,24 @@ on two cores); ``ci`` small enough for continuous integration.  Same physics at 
 
 MU_PREP_SOURCES = ("calibrated", "paper")
 """Where a case's μ_prep comes from (:func:`liqdem.presets.case`)."""
+
+Q_AMP_MAX_OVER_P0 = 10.0
+"""Largest cyclic amplitude as a multiple of p'0 (CSR = q_amp / (2 p'0) ≤ 5): no sample carries more."""
+
+PAPER, PRESET, CALIBRATION, USER = "paper", "preset", "calibration", "user"
+"""Where a value of a resolved case came from (:attr:`liqdem.presets.Case.sources`): the paper's Table 1 or §2,
+liqdem's choice where the paper leaves it open, the calibration record of the row, or the user."""
+
+
+@dataclass(frozen=True)
+class Given:
+    """A knob's value handed to :func:`liqdem.presets.resolve`, already checked by the entry point that read it
+    (:func:`check`, :func:`check_user`, :func:`check_campaign`): in SI units, with the name the user knows it by
+    (``mu_prep``, ``--mu-prep``, ``campaign spec: grid.mu_prep``) and where it came from."""
+
+    value: object
+    label: str
+    source: str = USER
 
 
 @dataclass(frozen=True)
@@ -64,6 +86,8 @@ class Knob:
     """(lo, hi) in SI units where the model supports less than the declaration allows."""
     why: str = ""
     """Why the supported range is narrower (shown with a refusal)."""
+    default_from: str = PRESET
+    """Where the value comes from when nobody gives it: :data:`PAPER` or :data:`PRESET`."""
 
     @property
     def spec(self) -> Spec:
@@ -104,15 +128,15 @@ KNOBS: tuple[Knob, ...] = (
                        choices=tuple(SCALES)), flag="--scale", campaign="scale", grid=True),
     Knob("q_amp", _declared(CyclicConfig, "q_amplitude"), flag="--q-amp", campaign="q_amp_kpa", grid=True,
          scale=1e3, unit="kPa", tests=CYCLIC, supported=(1e2, 1e7),
-         why="below 0.1 kPa (CSR 5e-4 at 100 kPa) the servo's target is within the noise of q; the amplitude "
+         default_from=PAPER, why="below 0.1 kPa (CSR 5e-4 at 100 kPa) the servo's target is within the noise of q; the amplitude "
              "is also at most 10 p'0 (checked with p'0)"),
     Knob("csr", spec("1", "Cyclic stress ratio CSR = q_amp/(2 p'0): the amplitude follows p'0; give it or q_amp, "
                           "not both.", gt=0.0, le=5.0),
          flag="--csr", campaign="csr", tests=CYCLIC, supported=(5e-4, 5.0),
-         why="the amplitude is at most 10 p'0 (no sample carries more) and at least 0.1 kPa at 100 kPa"),
+         default_from=PAPER, why="the amplitude is at most 10 p'0 (no sample carries more) and at least 0.1 kPa at 100 kPa"),
     Knob("mu_prep", _declared(PreparationConfig, "mu_prep"), flag="--mu-prep", campaign="mu_prep", grid=True,
          supported=(0.0, TABLE1.friction),
-         why="the friction during the compression to 20 kPa is lowered below the test's 0.32 to make the "
+         default_from=PAPER, why="the friction during the compression to 20 kPa is lowered below the test's 0.32 to make the "
              "sample denser (0: frictionless, the densest)"),
     Knob("boundary", _declared(PreparationConfig, "boundary"), flag="--boundary", campaign="boundary", grid=True),
     Knob("lever_arm", _declared(RollingResistance, "lever_arm"), flag="--lever-arm", campaign="lever_arm",
@@ -152,7 +176,7 @@ KNOBS: tuple[Knob, ...] = (
          campaign="rearrangement"),
     Knob("p0", _declared(PreparationConfig, "p_high"), flag="--p0", campaign="p0_kpa", scale=1e3, unit="kPa",
          supported=(1e3, 1e6),
-         why="below 1 kPa the preparation does not converge, above 1 MPa the contact overlaps leave the "
+         default_from=PAPER, why="below 1 kPa the preparation does not converge, above 1 MPa the contact overlaps leave the "
              "small-overlap Hertz law (no grain crushing in the model)"),
     Knob("axial_strain_max", _declared(MonotonicConfig, "axial_strain_max"), flag="--axial-strain-max",
          campaign="axial_strain_max", tests=MONOTONIC, supported=(1e-4, 0.6),
@@ -272,15 +296,21 @@ def add_options(parser, names, defaults: dict | None = None, texts: dict | None 
         parser.add_argument(k.flag, **kw)
 
 
-def case_kwargs_of_args(args, names) -> dict:
-    """{case argument: SI value} of the knob options ``names`` set in an argparse namespace, each checked."""
+def given_of_args(args, names) -> dict[str, Given]:
+    """{case argument: :class:`Given`} of the knob options ``names`` set in an argparse namespace, each checked
+    once here, in the option's unit, and named by its flag."""
     out = {}
     for name in names:
         k = get(name)
         v = getattr(args, option_dest(k), None)
         if v is not None:
-            out[name] = check_user(k, v, k.flag)
+            out[name] = Given(check_user(k, v, k.flag), k.flag)
     return out
+
+
+def case_kwargs_of_args(args, names) -> dict:
+    """{case argument: SI value} of the knob options ``names`` set in an argparse namespace, each checked."""
+    return {n: g.value for n, g in given_of_args(args, names).items()}
 
 
 def reads_as_number(text) -> bool:
@@ -315,18 +345,35 @@ def check_campaign(campaign_name: str, value, where: str):
     return value
 
 
-def campaign_case_kwargs(values: dict) -> dict:
-    """Arguments of :func:`liqdem.presets.case` (SI) for campaign values {campaign name: value} (grid point
-    and overrides together); a knob that does not apply to the point's test is left out."""
+def _campaign_si(values: dict):
+    """(knob, campaign name, SI value) of the campaign values {campaign name: value} that apply to the point's
+    test (a knob of the other protocol is left out)."""
     test = values.get("test", "UC1")
     kind = CYCLIC if test == "UC1-cyclic" else MONOTONIC
     names = by_campaign_name()
-    out = {}
     for n, v in values.items():
-        if v is None or n not in names:
+        if v is None or n not in names or names[n].tests not in (ALL, kind):
             continue
         k = names[n]
-        if k.tests not in (ALL, kind):
-            continue
-        out[k.name] = v * k.scale if (k.numeric and k.scale != 1.0) else v
-    return out
+        yield k, n, (v * k.scale if (k.numeric and k.scale != 1.0) else v)
+
+
+def campaign_case_kwargs(values: dict) -> dict:
+    """Arguments of :func:`liqdem.presets.case` (SI) for campaign values {campaign name: value} (grid point
+    and overrides together); a knob that does not apply to the point's test is left out."""
+    return {k.name: v for k, _, v in _campaign_si(values)}
+
+
+def campaign_given(values: dict, labels: dict) -> dict[str, Given]:
+    """:class:`Given` values of a campaign point for :func:`liqdem.presets.resolve`: the values {campaign name:
+    value} as :func:`check_campaign` accepted them, each named ``labels[name]`` (a name without a label is a
+    default of the campaign, a preset)."""
+    return {k.name: Given(v, labels.get(n, f"campaign spec: {n}"), USER if n in labels else PRESET)
+            for k, n, v in _campaign_si(values)}
+
+
+def campaign_names_text(width: int = 76) -> tuple[str, str]:
+    """The grid names and the override names of a campaign spec, as the words of ``liqdem campaign --help``."""
+    import textwrap
+    wrap = (lambda names: "\n".join(textwrap.wrap(", ".join(names), width)))
+    return wrap(grid_names()), wrap(override_names() + ("prepare_only",))

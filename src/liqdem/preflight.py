@@ -1,6 +1,8 @@
-"""Checks made before any computation: the options of a command, its output location, the scheduler.
+"""Checks made before any computation: the options of a command that are no knob, its output location,
+the scheduler.
 
-Every check raises :class:`~liqdem.params.ParameterError` with one line that names the option
+The knobs' options are checked once, by the case they build (:func:`liqdem.knobs.given_of_args`,
+:class:`liqdem.presets.Case`).  Every check raises :class:`~liqdem.params.ParameterError` with one line that names the option
 and its supported range (or why the output cannot be written); none of them writes anything.
 
 The ranges of the knobs are stated in :mod:`liqdem.knobs` (one place for the command line, the
@@ -31,29 +33,18 @@ import tempfile
 from pathlib import Path
 from urllib.parse import urlsplit
 
+from .knobs import Q_AMP_MAX_OVER_P0  # noqa: F401 (stated with the knobs; the name is kept here)
 from .params import ParameterError
 
-Q_AMP_MAX_OVER_P0 = 10.0
-"""Largest cyclic amplitude as a multiple of p'0 (CSR = q_amp / (2 p'0) ≤ 5)."""
 CHECKPOINT_EVERY_MAX_S = 1e9
 FULL_BELOW = 1 << 20
 """Free bytes below which an output device counts as full (1 MiB)."""
 
 
 def check_options(args, max_threads: int) -> None:
-    """Validate the options a ``prepare`` or ``run`` namespace may carry (absent ones skipped): every knob
-    option by its knob's range (:mod:`liqdem.knobs`), the amplitude against p'0, the threads and the
-    checkpoint interval."""
-    from . import knobs
-    for k in knobs.knobs():
-        if k.flag and getattr(args, knobs.option_dest(k), None) is not None:
-            knobs.check_user(k, getattr(args, knobs.option_dest(k)), k.flag)
+    """Validate the options of a ``prepare`` or ``run`` namespace that are no knob (absent ones skipped): the
+    threads and the checkpoint interval.  The knobs are checked by the case they build."""
     get = lambda name: getattr(args, name, None)  # noqa: E731
-    if get("q_amp") is not None:
-        p0 = args.p0 if get("p0") is not None else 100.0
-        if args.q_amp > Q_AMP_MAX_OVER_P0 * p0:
-            raise ParameterError(f"--q-amp = {args.q_amp!r} kPa is above {Q_AMP_MAX_OVER_P0:g} p'0 = "
-                                 f"{Q_AMP_MAX_OVER_P0 * p0:g} kPa (CSR <= {Q_AMP_MAX_OVER_P0 / 2:g})")
     if get("threads") is not None:
         _integer("--threads", args.threads, 1, max_threads, why="numba threads of this process (NUMBA_NUM_THREADS)")
     if get("checkpoint_every") is not None:

@@ -8,11 +8,12 @@ from __future__ import annotations
 
 import dataclasses
 import json
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
 from . import knobs
-from .knobs import MU_PREP_SOURCES, SCALES  # noqa: F401 (the choices of two knobs, re-exported)
+from .knobs import CALIBRATION, MU_PREP_SOURCES, PAPER, PRESET, SCALES, USER  # noqa: F401 (re-exported)
 from .paper import (ROLLING_LENGTH, ROLLING_LEVER_ARM, ROLLING_RADIUS, SAMPLES, TABLE1, TESTS,  # noqa: F401
                     Table1)
 from .params import LEVER_ARMS, Integration, Material, ParameterError, RollingResistance  # noqa: F401
@@ -110,7 +111,14 @@ def integration() -> Integration:
 
 @dataclass(frozen=True)
 class Case:
-    """A fully resolved test: what to prepare and how to load it."""
+    """A fully resolved test: what to prepare and how to load it.
+
+    Built by :func:`resolve` (through :func:`case`, the command line or a campaign) it holds ``sources``, where
+    each knob's value came from (:data:`~liqdem.knobs.PAPER`, ``preset``, ``calibration`` or ``user``, the
+    last two with the file or the name the user gave it under, e.g. ``user (--mu-prep)``); the ranges were
+    checked where the values were read.  A case is checked once, when it is made: the rules across fields
+    (:func:`check_rules`) always, and a case built by hand (no ``sources``) its seed, p'0 and μ_prep by their
+    knobs' ranges too.  ``sources`` is no part of the configuration (:meth:`to_dict`, equality)."""
 
     test_id: str
     scale: str
@@ -120,33 +128,66 @@ class Case:
     preparation: PreparationConfig
     monotonic: MonotonicConfig | None
     cyclic: CyclicConfig | None
+    sources: Mapping[str, str] = dataclasses.field(default_factory=dict, compare=False, repr=False)
+
+    def __post_init__(self):
+        if not self.sources:               # built by hand: nothing has checked its values yet
+            knobs.check("seed", self.seed)
+            knobs.check("p0", self.preparation.p_high)
+            knobs.check("mu_prep", self.preparation.mu_prep)
+        check_rules(self)
 
     @property
     def protocol(self) -> str:
         return "cyclic" if self.cyclic is not None else "monotonic"
 
+    def label(self, name: str) -> str:
+        """The name the user gave knob ``name`` under (``--q-amp``, ``campaign spec: grid.q_amp_kpa``), else
+        ``name``."""
+        src = self.sources.get(name, "")
+        return src[len(USER) + 2:-1] if src.startswith(USER + " (") else name
+
     def to_dict(self) -> dict:
-        return config_dict(self)
+        """The configuration (every field but ``sources``), as files store it and keys hash it."""
+        return {f.name: config_dict(getattr(self, f.name)) for f in dataclasses.fields(self) if f.name != "sources"}
 
 
-def case(test_id: str, scale: str = "quick", seed: int = 1, *, p0: float | None = None,
+def check_rules(c: Case) -> Case:
+    """The rules across the fields of a case, stated once (:class:`Case` applies them when it is made): μ_prep
+    at most the test's friction μ_final, a cyclic amplitude at most 10 p'0 (CSR ≤ 5)."""
+    prep = c.preparation
+    if prep.mu_prep > prep.mu_final:
+        raise ParameterError(f"{c.label('mu_prep')} = {prep.mu_prep!r} is above mu_final = {prep.mu_final:g}: "
+                             "the method lowers the friction below the test's to make the sample denser")
+    top = knobs.Q_AMP_MAX_OVER_P0 * prep.p_high
+    if c.cyclic is not None and c.cyclic.q_amplitude > top:
+        raise ParameterError(f"{c.label('q_amp')} = {c.cyclic.q_amplitude / 1e3:g} kPa is above "
+                             f"{knobs.Q_AMP_MAX_OVER_P0:g} p'0 = {top / 1e3:g} kPa "
+                             f"(CSR <= {knobs.Q_AMP_MAX_OVER_P0 / 2:g}): no sample carries it")
+    return c
+
+
+def case(test_id: str, scale: str | None = None, seed: int | None = None, *, p0: float | None = None,
          q_amp: float | None = None, max_cycles: int | None = None, axial_strain_max: float | None = None,
-         mu_prep: float | None = None, lever_arm: str = ROLLING_LEVER_ARM,
-         n_particles: int | None = None, mu_prep_source: str = DEFAULT_MU_PREP_SOURCE,
-         initial_solid_fraction: float | None = None, boundary: str = DEFAULT_BOUNDARY,
+         mu_prep: float | None = None, lever_arm: str | None = None,
+         n_particles: int | None = None, mu_prep_source: str | None = None,
+         initial_solid_fraction: float | None = None, boundary: str | None = None,
          wall_friction: float | None = None, cyclic_inertial_number: float | None = None,
-         dt_fraction: float | None = None, rolling_radius: str = ROLLING_RADIUS,
+         dt_fraction: float | None = None, rolling_radius: str | None = None,
          rearrangement: str | None = None, rest_speed_ratio: float | None = None,
          monotonic_inertial_number: float | None = None,
          preparation_inertial_number: float | None = None, stage_timing: str | None = None,
          rolling_limit_scale: float | None = None, csr: float | None = None) -> Case:
     """The configuration of one test with the user's overrides (SI units: p0 and q_amp in Pa).
 
-    ``mu_prep_source`` picks the preparation: ``"calibrated"`` – the μ_prep of the calibration record
-    of (``boundary``, ``lever_arm``) (:data:`CALIBRATIONS`) with its cloud; ``"paper"`` – the paper's
-    :data:`MU_PREP` with the default cloud (``PreparationConfig.initial_solid_fraction``, the study's).
-    An explicit ``mu_prep`` or ``initial_solid_fraction`` overrides either.  ``boundary`` ("periodic"
-    or "walls", default :data:`DEFAULT_BOUNDARY`) and ``wall_friction`` are those of
+    ``mu_prep_source`` picks the preparation: ``"calibrated"`` (the default, :data:`DEFAULT_MU_PREP_SOURCE`) –
+    the μ_prep of the calibration record of (``boundary``, ``lever_arm``) (:data:`CALIBRATIONS`) with its
+    cloud; ``"paper"`` – the paper's :data:`MU_PREP` with the default cloud
+    (``PreparationConfig.initial_solid_fraction``, the study's).
+    An explicit ``mu_prep`` or ``initial_solid_fraction`` overrides either.  ``scale`` defaults to quick,
+    ``seed`` to 1, ``lever_arm`` to :data:`~liqdem.paper.ROLLING_LEVER_ARM`, ``rolling_radius`` to
+    :data:`~liqdem.paper.ROLLING_RADIUS`; ``boundary`` ("periodic" or "walls", default
+    :data:`DEFAULT_BOUNDARY`) and ``wall_friction`` are those of
     :class:`~liqdem.protocols.preparation.PreparationConfig`;
     ``cyclic_inertial_number`` replaces UC1-cyclic's cap on the inertial number (for the rate check);
     ``dt_fraction`` the time step's fraction of the stable step (for the time-step convergence check);
@@ -160,77 +201,126 @@ def case(test_id: str, scale: str = "quick", seed: int = 1, *, p0: float | None 
     inertial number of a monotonic test's strain rate and ``preparation_inertial_number`` that of the
     compressions (for their rate checks; below half the protocol's, the stage limit ``max_stage_steps``
     grows as 1/I: 400 000 steps were too few for a walled quick sample at I/4, which at I/2 used 246 000).  Every argument is checked
-    against its knob's range (:mod:`liqdem.knobs`: the same ranges as on the command line and in a
-    campaign spec); −0.0 counts as 0.0.
+    once, here, against its knob's range (:mod:`liqdem.knobs`: the same ranges as on the command line and in a
+    campaign spec); −0.0 counts as 0.0.  The case is then built by :func:`resolve`.
     """
     given = {k: v for k, v in locals().items() if v is not None}
-    checked = {k: knobs.check(k, v) for k, v in given.items()}
-    mu_prep, wall_friction = checked.get("mu_prep"), checked.get("wall_friction")
-    sid = sample_of(test_id)
-    prep = PreparationConfig(n_particles=n_particles or SCALES[scale], mu_prep=MU_PREP[sid], servo_gain=50.0)
-    if mu_prep_source == "calibrated":
-        if rolling_limit_scale not in (None, 1.0) and mu_prep is None:
-            raise ParameterError(f"no calibrated mu_prep for rolling_limit_scale={rolling_limit_scale!r} (the "
-                                 "calibration records are for the reading as it is, 1); pass mu_prep=... or "
-                                 "mu_prep_source='paper'")
-        if rolling_radius != ROLLING_RADIUS and mu_prep is None:
-            raise ParameterError(f"no calibrated mu_prep for rolling_radius={rolling_radius!r} (the calibration "
-                                 f"records are for {ROLLING_RADIUS!r}); pass mu_prep=... or mu_prep_source='paper'")
-        rec = CALIBRATIONS.get((boundary, lever_arm))
-        table = calibrated_mu_prep(rec) if rec is not None else {}
-        if mu_prep is None and sid not in table:
-            rows = ", ".join(f"{b}/{a}" for b, a in CALIBRATIONS) or "none"
-            raise ParameterError(f"no calibrated mu_prep for boundary={boundary!r}, lever_arm={lever_arm!r}, "
-                                 f"sample {sid} (calibrated rows: {rows}); pass mu_prep=... or "
-                                 "mu_prep_source='paper'")
-        prep = prep.replace(mu_prep=table[sid] if mu_prep is None else mu_prep)
-        if rec is not None:
-            prep = prep.replace(initial_solid_fraction=rec["row"]["initial_solid_fraction"])
-    elif mu_prep is not None:
+    return resolve({k: knobs.Given(knobs.check(k, v), k) for k, v in given.items()})
+
+
+def resolve(given: Mapping[str, knobs.Given]) -> Case:
+    """The case of the knob values ``given`` (:class:`liqdem.knobs.Given`: checked by the entry point that read
+    them, SI units; ``test_id`` required), the others from the paper, the presets and the calibration record;
+    records where each came from (:attr:`Case.sources`) and applies the rules across knobs, naming each value
+    as the user gave it.  Nothing given is checked again."""
+    v = {n: g.value for n, g in given.items()}
+    test_id, scale = v["test_id"], v.get("scale", DEFAULT_SCALE)
+    boundary, lever_arm = v.get("boundary", DEFAULT_BOUNDARY), v.get("lever_arm", ROLLING_LEVER_ARM)
+    rolling_radius = v.get("rolling_radius", ROLLING_RADIUS)
+    sources = _default_sources(scale, "cyclic" if test_id == "UC1-cyclic" else "monotonic")
+    sources.update({n: (g.source if g.source != USER else f"{USER} ({g.label})") for n, g in given.items()})
+    prep = _preparation(v, sources, sample_of(test_id), scale, boundary, lever_arm, rolling_radius)
+    mono, cyc = _loading(v, test_id, prep.p_high)
+    it = integration() if "dt_fraction" not in v else integration().replace(dt_fraction=v["dt_fraction"])
+    mat = material(lever_arm, rolling_radius=rolling_radius, rolling_limit_scale=v.get("rolling_limit_scale", 1.0))
+    return Case(test_id, scale, int(v.get("seed", DEFAULT_SEED)), mat, it, prep, mono, cyc, sources)
+
+
+DEFAULT_SCALE, DEFAULT_SEED = "quick", 1
+"""The scale and the seed of a case when none is given (:func:`case`, the command line, a campaign)."""
+
+
+def _default_sources(scale: str, kind: str) -> dict[str, str]:
+    """Where the value of each knob of a test of ``kind`` comes from when nobody gives it
+    (:attr:`liqdem.knobs.Knob.default_from`)."""
+    out = {k.name: k.default_from for k in knobs.knobs() if k.name != "test_id" and k.tests in (knobs.ALL, kind)}
+    out["n_particles"] = PAPER if scale == "paper" else PRESET      # Table 1's count is the paper scale's
+    return out
+
+
+def _calibrated(v, sources, sid, boundary, lever_arm, rolling_radius):
+    """(μ_prep, cloud) of the calibration record of the row (None, None without one); a missing calibration
+    is refused where no μ_prep is given."""
+    mu_prep, scale_s = v.get("mu_prep"), v.get("rolling_limit_scale")
+    if scale_s not in (None, 1.0) and mu_prep is None:
+        raise ParameterError(f"no calibrated mu_prep for rolling_limit_scale={scale_s!r} (the "
+                             "calibration records are for the reading as it is, 1); pass mu_prep=... or "
+                             "mu_prep_source='paper'")
+    if rolling_radius != ROLLING_RADIUS and mu_prep is None:
+        raise ParameterError(f"no calibrated mu_prep for rolling_radius={rolling_radius!r} (the calibration "
+                             f"records are for {ROLLING_RADIUS!r}); pass mu_prep=... or mu_prep_source='paper'")
+    rec = CALIBRATIONS.get((boundary, lever_arm))
+    table = calibrated_mu_prep(rec) if rec is not None else {}
+    if mu_prep is None and sid not in table:
+        rows = ", ".join(f"{b}/{a}" for b, a in CALIBRATIONS) or "none"
+        raise ParameterError(f"no calibrated mu_prep for boundary={boundary!r}, lever_arm={lever_arm!r}, "
+                             f"sample {sid} (calibrated rows: {rows}); pass mu_prep=... or "
+                             "mu_prep_source='paper'")
+    if rec is None:
+        return mu_prep, None
+    what = f"{CALIBRATION} ({calibration_file(boundary, lever_arm).name})"
+    if mu_prep is None:                       # a value read from a file: checked once, here
+        mu_prep = knobs.check("mu_prep", table[sid], f"mu_prep of sample {sid} in {what}")
+        sources["mu_prep"] = what
+    if "initial_solid_fraction" not in v:
+        sources["initial_solid_fraction"] = what
+    return mu_prep, rec["row"]["initial_solid_fraction"]
+
+
+def _preparation(v, sources, sid, scale, boundary, lever_arm, rolling_radius) -> PreparationConfig:
+    """The preparation of the case: the paper's μ_prep, or the calibrated one, and the knobs given."""
+    prep = PreparationConfig(n_particles=v.get("n_particles") or SCALES[scale], mu_prep=MU_PREP[sid], servo_gain=50.0)
+    mu_prep = v.get("mu_prep")
+    if v.get("mu_prep_source", DEFAULT_MU_PREP_SOURCE) == "calibrated":
+        mu_prep, cloud = _calibrated(v, sources, sid, boundary, lever_arm, rolling_radius)
+        if cloud is not None:
+            prep = prep.replace(initial_solid_fraction=cloud)
+    if mu_prep is not None:
         prep = prep.replace(mu_prep=mu_prep)
-    if initial_solid_fraction is not None:
-        prep = prep.replace(initial_solid_fraction=initial_solid_fraction)
+    for name, field in (("initial_solid_fraction", "initial_solid_fraction"), ("rearrangement", "rearrangement"),
+                        ("stage_timing", "stage_timing")):
+        if name in v:
+            prep = prep.replace(**{field: v[name]})
     if boundary != prep.boundary:
         prep = prep.replace(boundary=boundary)
-    if rearrangement is not None:
-        prep = prep.replace(rearrangement=rearrangement)
-    if stage_timing is not None:
-        prep = prep.replace(stage_timing=stage_timing)
-    if rest_speed_ratio is not None:
+    if "rest_speed_ratio" in v:
         if prep.rearrangement != "rest":
             raise ParameterError("rest_speed_ratio applies to rearrangement='rest' only")
-        prep = prep.replace(rest_speed_ratio=rest_speed_ratio)
-    if preparation_inertial_number is not None:
-        prep = prep.replace(inertial_number=preparation_inertial_number)
-        slow = 0.5 * PreparationConfig().inertial_number / preparation_inertial_number
+        prep = prep.replace(rest_speed_ratio=v["rest_speed_ratio"])
+    if "preparation_inertial_number" in v:
+        prep = prep.replace(inertial_number=v["preparation_inertial_number"])
+        slow = 0.5 * PreparationConfig().inertial_number / v["preparation_inertial_number"]
         if slow > 1.0:
             prep = prep.replace(max_stage_steps=int(round(prep.max_stage_steps * slow)))
-    if wall_friction is not None:
+    if "wall_friction" in v:
         if boundary != "walls":
             raise ParameterError("wall_friction applies to boundary='walls' only")
-        prep = prep.replace(wall_friction=wall_friction)
-    if p0 is not None:
-        prep = prep.replace(p_high=p0, p_low=min(prep.p_low, p0))
+        prep = prep.replace(wall_friction=v["wall_friction"])
+    if "p0" in v:
+        prep = prep.replace(p_high=v["p0"], p_low=min(prep.p_low, v["p0"]))
+    return prep
+
+
+def _loading(v, test_id: str, p0: float):
+    """(MonotonicConfig or None, CyclicConfig or None) of the test with the knobs given."""
     mono = cyc = None
+    q_amp, csr = v.get("q_amp"), v.get("csr")
     if q_amp is not None and csr is not None:
         raise ParameterError(f"q_amp = {q_amp / 1e3:g} kPa and csr = {csr:g}: give one of them (CSR = q_amp / (2 p'0))")
     if test_id == "UC1-cyclic":
-        cyc = CyclicConfig(q_amplitude=cyclic_amplitude(prep.p_high, q_amp, csr))
-        if max_cycles is not None:
-            cyc = cyc.replace(max_cycles=max_cycles)
-        if cyclic_inertial_number is not None:
-            cyc = cyc.replace(inertial_number=cyclic_inertial_number)
-    else:
-        if q_amp is not None or csr is not None or max_cycles is not None or cyclic_inertial_number is not None:
-            raise ParameterError("q_amp, csr, max_cycles and cyclic_inertial_number apply to UC1-cyclic only")
-        mono = MonotonicConfig(p_liquefied=1e3 * prep.p_high / TABLE1.p0)  # 1 % of p'0: 1 kPa at 100 kPa
-        if monotonic_inertial_number is not None:
-            mono = mono.replace(inertial_number=monotonic_inertial_number)
-        if axial_strain_max is not None:
-            mono = mono.replace(axial_strain_max=axial_strain_max)
-    if test_id == "UC1-cyclic" and (axial_strain_max is not None or monotonic_inertial_number is not None):
-        raise ParameterError("axial_strain_max and monotonic_inertial_number apply to the monotonic tests only")
-    it = integration() if dt_fraction is None else integration().replace(dt_fraction=dt_fraction)
-    mat = material(lever_arm, rolling_radius=rolling_radius,
-                   rolling_limit_scale=1.0 if rolling_limit_scale is None else rolling_limit_scale)
-    return Case(test_id, scale, int(seed), mat, it, prep, mono, cyc)
+        cyc = CyclicConfig(q_amplitude=cyclic_amplitude(p0, q_amp, csr))
+        if "max_cycles" in v:
+            cyc = cyc.replace(max_cycles=v["max_cycles"])
+        if "cyclic_inertial_number" in v:
+            cyc = cyc.replace(inertial_number=v["cyclic_inertial_number"])
+        if "axial_strain_max" in v or "monotonic_inertial_number" in v:
+            raise ParameterError("axial_strain_max and monotonic_inertial_number apply to the monotonic tests only")
+        return mono, cyc
+    if any(n in v for n in ("q_amp", "csr", "max_cycles", "cyclic_inertial_number")):
+        raise ParameterError("q_amp, csr, max_cycles and cyclic_inertial_number apply to UC1-cyclic only")
+    mono = MonotonicConfig(p_liquefied=1e3 * p0 / TABLE1.p0)  # 1 % of p'0: 1 kPa at 100 kPa
+    if "monotonic_inertial_number" in v:
+        mono = mono.replace(inertial_number=v["monotonic_inertial_number"])
+    if "axial_strain_max" in v:
+        mono = mono.replace(axial_strain_max=v["axial_strain_max"])
+    return mono, cyc

@@ -15,7 +15,7 @@ import xarray as xr
 
 from ..claims.responses import response_attrs, response_code
 from ..params import ParameterError
-from .spec import GRID_DEFAULTS, CampaignSpec, case_kwargs, sample_file_of
+from .spec import GRID_DEFAULTS, CampaignSpec, as_case, sample_file_of
 
 SUMMARY_VARS = {  # name: (units, long_name)
     "void_ratio_before_shear": ("1", "void ratio before shear (e0)"),
@@ -119,11 +119,11 @@ def combine(spec: CampaignSpec, failed=frozenset(), missing=frozenset()):
     for pt in spec.cases():
         key = spec.key(pt)
         idx = tuple(coords[n].index(pt[n]) for n in dims)
-        kw = case_kwargs(pt, spec.overrides)
         try:
+            kw = spec.case(pt)
             sample_file = sample_file_of(spec, kw)
         except ParameterError:
-            sample_file = None
+            kw = sample_file = None
         sm = None
         if key not in failed and key not in missing:
             sm = sample_measures(sample_file)
@@ -143,7 +143,7 @@ def combine(spec: CampaignSpec, failed=frozenset(), missing=frozenset()):
             continue
         f = Path(spec.out) / "cases" / key / f"{pt['test']}.nc"
         ds, problems = open_checked(f, "history") if f.is_file() else (None, ["missing"])
-        if ds is not None and not problems and not same_config(ds, kw):
+        if ds is not None and not problems and (kw is None or not same_config(ds, kw)):
             foreign.append(key)         # e.g. written by another spec on this folder: never this spec's result
             ds = None
         if key in failed or key in missing or ds is None or problems:
@@ -202,12 +202,11 @@ class CombineWarning(UserWarning):
     """A campaign's case file left out of the combined file: it holds another configuration than the spec's."""
 
 
-def same_config(ds: xr.Dataset, kw: dict) -> bool:
-    """True if the history ``ds`` was made with the case the campaign's ``kw`` resolve to (its ``config``
-    attribute, the resolved case of :func:`liqdem.presets.case`)."""
-    from ..presets import case
+def same_config(ds: xr.Dataset, kw) -> bool:
+    """True if the history ``ds`` was made with the case ``kw`` (a resolved case, or the arguments of
+    :func:`liqdem.presets.case`): its ``config`` attribute is the case's configuration."""
     try:
-        return ds.attrs.get("config") == json.dumps(case(**kw).to_dict(), sort_keys=True)
+        return ds.attrs.get("config") == json.dumps(as_case(kw).to_dict(), sort_keys=True)
     except ParameterError:
         return False
 

@@ -18,12 +18,13 @@ from pathlib import Path
 
 from ..params import ParameterError
 from .combine import combine, same_config, write_nc
-from .spec import CampaignSpec, case_kwargs, load_spec, parse_selection, sample_file_of, selected
+from .spec import CampaignSpec, as_case, load_spec, parse_selection, sample_file_of, selected
 
-def sample_done(sample_file: Path, kw: dict) -> bool:
-    """True if ``sample_file`` validates and holds the preparation of the case ``kw`` (prepare-only campaigns)."""
-    from ..api import check_case, sample_key
-    from ..presets import case
+
+def sample_done(sample_file: Path, kw) -> bool:
+    """True if ``sample_file`` validates and holds the preparation of the case ``kw`` (a case, or the arguments
+    of :func:`liqdem.presets.case`; prepare-only campaigns)."""
+    from ..api import sample_key
     from ..schema import open_checked
     if not Path(sample_file).is_file():
         return False
@@ -31,15 +32,17 @@ def sample_done(sample_file: Path, kw: dict) -> bool:
     if ds is None or problems:
         return False
     try:
-        return ds.attrs.get("preparation_key") == sample_key(check_case(case(**kw)))
+        return ds.attrs.get("preparation_key") == sample_key(as_case(kw))
     except ParameterError:
         return False
 
 
-def is_done(case_dir: Path, kw: dict) -> bool:
-    """True if ``case_dir/<test>.nc`` validates and was made with this configuration."""
+def is_done(case_dir: Path, kw) -> bool:
+    """True if ``case_dir/<test>.nc`` validates and was made with this configuration (a case, or the arguments
+    of :func:`liqdem.presets.case`)."""
     from ..schema import open_checked
-    f = Path(case_dir) / f"{kw['test_id']}.nc"
+    test_id = kw.test_id if hasattr(kw, "test_id") else kw["test_id"]
+    f = Path(case_dir) / f"{test_id}.nc"
     if not f.is_file():
         return False
     ds, problems = open_checked(f, "history")
@@ -48,35 +51,37 @@ def is_done(case_dir: Path, kw: dict) -> bool:
     return same_config(ds, kw)
 
 
-def prepare_one(kw: dict, sample_file: str):
-    """Worker task: prepare (or reuse) one sample; returns None or the error message."""
+def prepare_one(kw, sample_file: str):
+    """Worker task: prepare (or reuse) the sample of one case (a case, or the arguments of
+    :func:`liqdem.presets.case`); returns None or the error message."""
     try:
         import numba
-        from .. import api, presets
+        from .. import api
         numba.set_num_threads(1)
         api.THREADS = 1
-        api.prepare_case(presets.case(**kw), sample_file)
+        api.prepare_case(as_case(kw), sample_file)
         return None
     except Exception as exc:  # noqa: BLE001 - reported with every case that needs the sample
         return f"preparation of {Path(sample_file).name} failed: {type(exc).__name__}: {exc}"
 
 
-def run_one(key: str, kw: dict, case_dir: str, sample_file: str | None = None, sample_error: str | None = None):
+def run_one(key: str, kw, case_dir: str, sample_file: str | None = None, sample_error: str | None = None):
     """Worker task: run one case; returns (key, "done", seconds) or (key, "failed", message).
 
-    ``sample_error`` is the result of the :func:`prepare_one` task this case waits for.
+    ``kw`` is the case (or the arguments of :func:`liqdem.presets.case`); ``sample_error`` is the result of
+    the :func:`prepare_one` task this case waits for.
     """
     if sample_error:
         return key, "failed", sample_error
     t0 = time.perf_counter()
     try:
         import numba
-        from .. import api, presets
+        from .. import api
         numba.set_num_threads(1)
         api.THREADS = 1
         # a case killed part way (worker lost, campaign interrupted) continues from its checkpoint; one
         # left by another configuration of the spec is discarded
-        api.run_case(presets.case(**kw), case_dir, sample_file=sample_file, resume=True, restart_on_mismatch=True)
+        api.run_case(as_case(kw), case_dir, sample_file=sample_file, resume=True, restart_on_mismatch=True)
         return key, "done", time.perf_counter() - t0
     except Exception as exc:  # noqa: BLE001 - reported, the campaign goes on
         return key, "failed", f"{type(exc).__name__}: {exc}"
@@ -96,13 +101,13 @@ def prepare_samples(kws: list[dict], samples_dir, *, workers: int = 2, scheduler
     For the batches that are not a grid (the preparation checks' groups, the μ_prep calibration's
     iterations).  ``on_done(sample_file, error)`` is called as each preparation ends (error None when it
     succeeded).  Returns, per case, (its sample file, None or the error of its preparation)."""
-    from ..api import check_case, shared_sample_path
-    from ..presets import case
+    from ..api import shared_sample_path
     if workers < 1:
         raise ParameterError(f"workers = {workers} must be >= 1")
-    files = [shared_sample_path(check_case(case(**kw)), samples_dir) for kw in kws]
+    cases = [as_case(kw) for kw in kws]                  # each resolved (and checked) once
+    files = [shared_sample_path(c, samples_dir) for c in cases]
     todo = {}
-    for f, kw in zip(files, kws):
+    for f, kw in zip(files, cases):
         if f not in todo and not sample_done(f, kw):
             todo[f] = kw
     errors: dict = {}
@@ -224,16 +229,19 @@ def _run_locked(spec: CampaignSpec, out: Path, *, scheduler, workers, quiet, com
     points = {spec.key(pt): pt for pt in spec.cases()}
     prep_only = bool(spec.overrides.get("prepare_only"))
     todo, skipped, left_out = {}, 0, set()
+    cases, bad = {}, {}
     for key, pt in points.items():
-        kw = case_kwargs(pt, spec.overrides)
         try:
-            done = sample_done(sample_file_of(spec, kw), kw) if prep_only else is_done(out / "cases" / key, kw)
-        except ParameterError:
-            done = False
+            cases[key] = spec.case(pt)             # each point resolved once; its values were checked with the spec
+        except ParameterError as exc:
+            bad[key] = f"ParameterError: {exc}"
+        c = cases.get(key)
+        done = c is not None and (sample_done(sample_file_of(spec, c), c) if prep_only
+                                  else is_done(out / "cases" / key, c))
         if done:
             skipped += 1
         elif selected(pt, selection):
-            todo[key] = kw
+            todo[key] = c
         else:
             left_out.add(key)
     kept = _earlier_failures(out, left_out)     # failures of points this selection leaves out
@@ -245,17 +253,11 @@ def _run_locked(spec: CampaignSpec, out: Path, *, scheduler, workers, quiet, com
         return {"total": len(points), "run": 0, "skipped": skipped, "failed": 0, "failed_before": len(before),
                 "missing": len(todo) + len(left_out) - len(before), "failures": [], "dataset": ds_path}
     # one preparation task per distinct sample; a case that cannot even be configured fails here
-    from ..api import check_case, shared_sample_path
-    from ..presets import case
-    sample_of_key, bad = {}, {}
-    for key, kw in todo.items():
-        try:
-            sample_of_key[key] = str(shared_sample_path(check_case(case(**kw)), spec.samples_dir))
-        except ParameterError as exc:
-            bad[key] = f"ParameterError: {exc}"
-    for key, msg in bad.items():
+    from ..api import shared_sample_path
+    sample_of_key = {key: str(shared_sample_path(c, spec.samples_dir)) for key, c in todo.items() if c is not None}
+    for key in [k for k, c in todo.items() if c is None]:
         del todo[key]
-        failures.append({"key": key, "error": msg, **points[key]})
+        failures.append({"key": key, "error": bad[key], **points[key]})
     bar = None
     if not quiet:
         import sys

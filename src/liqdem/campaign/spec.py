@@ -19,7 +19,8 @@ others (those are then not dimensions).  A knob of one protocol (``max_cycles`` 
 may only be gridded when every gridded test is UC1-cyclic.  Every value is checked against the
 knob's range (:mod:`liqdem.knobs`), the same as on the command line and in :func:`liqdem.presets.case`.
 
-A point of the grid maps to the arguments of :func:`liqdem.presets.case` by :func:`case_kwargs`;
+A point of the grid is resolved to its case by :meth:`CampaignSpec.case`, without checking its values again,
+or maps to the arguments of :func:`liqdem.presets.case` by :func:`case_kwargs`;
 ``--only NAME=VALUES`` selections of grid points are parsed by :func:`parse_selection`.
 Running and combining a campaign: :mod:`liqdem.campaign`.
 """
@@ -78,6 +79,15 @@ class CampaignSpec:
             pt.update(zip(names, values))
             out.append(pt)
         return out
+
+    def case(self, pt: dict):
+        """The resolved case of grid point ``pt`` (:func:`liqdem.presets.resolve`): its values were checked
+        when the spec was read, so they are not checked again; each is named as the spec names it."""
+        from ..presets import resolve
+        labels = {n: f"campaign spec: grid.{n}" for n in self.grid}
+        labels.update({n: f"campaign spec: overrides.{n}" for n in self.overrides if n != "prepare_only"})
+        values = {**pt, **{k: v for k, v in self.overrides.items() if k != "prepare_only"}}
+        return resolve(knobs.campaign_given(values, labels))
 
     def key(self, pt: dict) -> str:
         """Filesystem-safe directory name of a grid point (from its gridded values)."""
@@ -256,8 +266,14 @@ def case_kwargs(pt: dict, overrides: dict) -> dict:
     return knobs.campaign_case_kwargs({**pt, **{k: v for k, v in overrides.items() if k != "prepare_only"}})
 
 
-def sample_file_of(spec: CampaignSpec, kw: dict) -> Path:
-    """The shared sample file (in ``spec.samples_dir``) of the case with :func:`case_kwargs` ``kw``."""
-    from ..api import check_case, shared_sample_path
-    from ..presets import case
-    return shared_sample_path(check_case(case(**kw)), spec.samples_dir)
+def as_case(c):
+    """``c`` if it is a resolved :class:`~liqdem.presets.Case`, else the case of the arguments
+    ``presets.case(**c)`` (the Python API, which checks them)."""
+    from ..presets import Case, case
+    return c if isinstance(c, Case) else case(**c)
+
+
+def sample_file_of(spec: CampaignSpec, c) -> Path:
+    """The shared sample file (in ``spec.samples_dir``) of the case ``c`` (a case, or its :func:`case_kwargs`)."""
+    from ..api import shared_sample_path
+    return shared_sample_path(as_case(c), spec.samples_dir)
