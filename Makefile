@@ -50,7 +50,8 @@ help:
 	@echo "  make lab         open the chapters in JupyterLab as notebooks (jupytext), to rerun and change cells"
 	@echo "  make beyond      run the campaigns of book/campaigns/ (seeds, CSR curve, size check; hours on"
 	@echo "                   2 cores) and the paper-scale data (data/beyond/paper), all at the committed"
-	@echo "                   files' time step (STUDY_DT_FRACTION), then rewrite book/data/beyond/*.nc"
+	@echo "                   files' time step (the default Integration.dt_fraction), then rewrite"
+	@echo "                   book/data/beyond/*.nc"
 	@echo "  make bench       run the benchmarks: bench/run_bench.py \$$BENCH_ARGS, then the step profile"
 	@echo "                   bench/profile_step.py (writes bench/results.{md,json}, bench/profile.json)"
 	@echo "  make venv        create or refresh .venv from environment.txt (the others do this too)"
@@ -148,9 +149,6 @@ COPIED_CAMPAIGNS := cyclic_rate cyclic_rate_default dt_convergence dt_convergenc
   paper_size_phi0 paper_size_rest paper_size_steps paper_size_phi0_paper paper_size_radius_ri_rj \
   paper_size_contact_radius_r_star paper_size_screen_contact_radius_ri_rj paper_size_screen_radius_ri_rj \
   paper_size_screen_contact_radius_r_star paper_size_stage3_contact_radius_ri_rj paper_size_stage3_contact_radius_r_star
-# the time-step factor of the committed files (liqdem.presets.STUDY_DT_FRACTION; the campaign specs pin it
-# in their overrides), so that make beyond reproduces them whatever the default
-STUDY_DT_FRACTION := 0.2
 beyond: $(STAMP)
 	for c in $(BEYOND_CAMPAIGNS); do \
 	  $(VENV)/bin/liqdem campaign book/campaigns/$$c.yaml --workers $(WORKERS) $(CAMPAIGN_ARGS); done
@@ -162,7 +160,7 @@ beyond: $(STAMP)
 	  cp data/beyond/$$c/$$c.nc book/data/beyond/$$c.nc; done    # failed cases are part of the result
 	cp data/beyond/dt_convergence/failures.json book/data/beyond/dt_convergence_failures.json
 	$(PY) -m liqdem.studies.preparation_checks --workers $(WORKERS) --rate-seeds 1,2,3 --wall-rate-factors 0.25 --default-seeds 1,2,3 --paper-lever-arms contact_radius,overlap,length --out book/data/beyond/preparation_checks.nc
-	NUMBA_NUM_THREADS=$(THREADS) $(PY) -m liqdem run all --scale paper --dt-fraction $(STUDY_DT_FRACTION) --out data/beyond/paper
+	NUMBA_NUM_THREADS=$(THREADS) $(PY) -m liqdem run all --scale paper --out data/beyond/paper
 	$(PY) -m liqdem.studies.ensemble --campaigns book/campaigns --paper data/beyond/paper --out book/data/beyond
 
 # ---- benchmarks ----------------------------------------------------------------

@@ -251,15 +251,21 @@ def test_the_time_step_fraction_can_be_gridded():
         parse_spec({"name": "x", "out": "o", "grid": {"dt_fraction": [1.5]}})
 
 
-def test_the_committed_campaigns_pin_the_time_step_of_their_files():
-    """Every spec of book/campaigns/ grids dt_fraction or pins it to presets.STUDY_DT_FRACTION, the
-    factor the committed files of book/data/beyond/ were made at, so that a rerun reproduces them
-    although the default changed; the Makefile's make beyond uses the same factor."""
-    import re
+def test_the_committed_campaigns_run_at_the_time_step_of_their_files():
+    """Every spec of book/campaigns/ grids dt_fraction or runs at the default step (a spec that pins it names
+    the default), and every committed file of book/data/beyond/ that records its step records the default,
+    so that a change of the default fails here instead of silently changing what a rerun reproduces; make
+    beyond names no step of its own."""
+    import json
     from pathlib import Path
 
+    import xarray as xr
+
     from liqdem import presets
-    from liqdem.campaign import case_kwargs
+    from liqdem.params import Integration
+    from liqdem.paramspec import default
+    step = default(Integration, "dt_fraction")
+    assert presets.STUDY_DT_FRACTION == step
     root = Path(__file__).resolve().parents[1]
     specs_ = sorted((root / "book" / "campaigns").glob("*.yaml"))
     assert specs_
@@ -267,11 +273,17 @@ def test_the_committed_campaigns_pin_the_time_step_of_their_files():
         spec = load_spec(f)
         if "dt_fraction" in spec.grid:   # the time-step checks: each case names its step
             continue
-        assert spec.overrides.get("dt_fraction") == presets.STUDY_DT_FRACTION, f.name
+        assert spec.overrides.get("dt_fraction", step) == step, f.name
         for pt in spec.cases()[:2]:
-            assert presets.case(**case_kwargs(pt, spec.overrides)).integration.dt_fraction == presets.STUDY_DT_FRACTION
-    make = re.search(r"^STUDY_DT_FRACTION := (\S+)$", (root / "Makefile").read_text(), re.M)
-    assert make and float(make.group(1)) == presets.STUDY_DT_FRACTION
+            assert spec.case(pt).integration.dt_fraction == step
+        nc = root / "book" / "data" / "beyond" / f"{spec.name}.nc"
+        if nc.is_file():
+            with xr.open_dataset(nc) as ds:
+                rec = json.loads(ds.attrs.get("campaign_spec", "{}")).get("overrides", {})
+                assert rec.get("dt_fraction", step) == step, nc.name
+                assert json.loads(ds.attrs.get("config_dt_fraction", f"[{step}]")) == [step], nc.name
+    make = (root / "Makefile").read_text()
+    assert "--dt-fraction" not in make and "STUDY_DT_FRACTION :=" not in make
     with pytest.raises(ParameterError, match="overrides.dt_fraction"):
         parse_spec({"name": "x", "out": "o", "grid": {"seed": [1]}, "overrides": {"dt_fraction": 0}})
     with pytest.raises(ParameterError, match="overrides.dt_fraction"):

@@ -13,5 +13,3 @@ grid:
   seed: [1, 2, 3]
   scale: [quick]
   lever_arm: [length]
-overrides:
-  dt_fraction: 0.2          # the step of the committed files (liqdem.presets.STUDY_DT_FRACTION), whatever the default

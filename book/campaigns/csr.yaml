@@ -11,4 +11,3 @@ grid:
   q_amp_kpa: [30, 40, 45, 50, 55, 65, 70]
 overrides:
   max_cycles: 60
-  dt_fraction: 0.2          # the step of the committed files (liqdem.presets.STUDY_DT_FRACTION), whatever the default

@@ -16,4 +16,3 @@ overrides:
   mu_prep_source: paper
   initial_solid_fraction: 0.45
   cyclic_inertial_number: 0.0005
-  dt_fraction: 0.2          # the step of the committed files (liqdem.presets.STUDY_DT_FRACTION), whatever the default

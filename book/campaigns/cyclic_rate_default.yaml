@@ -13,4 +13,3 @@ grid:
   scale: [quick]
 overrides:
   cyclic_inertial_number: 0.0005
-  dt_fraction: 0.2          # the step of the committed files (liqdem.presets.STUDY_DT_FRACTION), whatever the default

@@ -15,4 +15,3 @@ grid:
 overrides:
   mu_prep_source: paper
   initial_solid_fraction: 0.45
-  dt_fraction: 0.2          # the step of the committed files (liqdem.presets.STUDY_DT_FRACTION), whatever the default

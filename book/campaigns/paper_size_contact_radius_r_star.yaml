@@ -16,4 +16,3 @@ overrides:
   rolling_radius: r_star
   mu_prep_source: paper
   rearrangement: rest
-  dt_fraction: 0.2          # the step of the committed files (liqdem.presets.STUDY_DT_FRACTION), whatever the default

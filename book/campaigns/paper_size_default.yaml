@@ -11,5 +11,3 @@ grid:
   test: [UC1, UC2, UC3, UC1-cyclic]
   seed: [1, 2, 3]
   scale: [paper]
-overrides:
-  dt_fraction: 0.2          # the step of the committed files (liqdem.presets.STUDY_DT_FRACTION), whatever the default

@@ -11,5 +11,3 @@ grid:
   seed: [1, 2, 3]
   scale: [paper]
   monotonic_inertial_number: [0.0005]
-overrides:
-  dt_fraction: 0.2          # the step of the committed files (liqdem.presets.STUDY_DT_FRACTION), whatever the default

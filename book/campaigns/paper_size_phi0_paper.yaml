@@ -17,4 +17,3 @@ overrides:
   mu_prep_source: paper
   rearrangement: rest
   prepare_only: true
-  dt_fraction: 0.2          # the step of the committed files (liqdem.presets.STUDY_DT_FRACTION), whatever the default

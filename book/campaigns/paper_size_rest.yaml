@@ -18,4 +18,3 @@ overrides:
   rearrangement: rest
   initial_solid_fraction: 0.4
   prepare_only: true
-  dt_fraction: 0.2          # the step of the committed files (liqdem.presets.STUDY_DT_FRACTION), whatever the default

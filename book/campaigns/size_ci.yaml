@@ -8,5 +8,3 @@ grid:
   test: [UC1, UC2, UC3]
   seed: [1, 2, 3, 4, 5]
   scale: [ci]
-overrides:
-  dt_fraction: 0.2          # the step of the committed files (liqdem.presets.STUDY_DT_FRACTION), whatever the default

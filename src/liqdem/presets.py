@@ -26,12 +26,11 @@ TARGET_VOID_RATIO = {"UC1": TABLE1.void_ratio_uc1, "UC2": TABLE1.void_ratio_uc2,
 MU_PREP = {"UC1": TABLE1.mu_prep_uc1, "UC2": TABLE1.mu_prep_uc2, "UC3": TABLE1.mu_prep_uc3}
 """The paper's μ_prep (§2); ``case(..., mu_prep_source="paper")`` uses them with the default cloud."""
 
-STUDY_DT_FRACTION = 0.2
-"""Time-step factor (``Integration.dt_fraction``) of the committed campaign files in
-``book/data/beyond/`` and of their calibration records; today it equals the default.  Every campaign
-spec of ``book/campaigns/`` pins it in its overrides (the time-step checks grid it instead),
-:mod:`liqdem.studies.preparation_checks` passes it, and ``make beyond`` runs its paper-scale data with it, so
-that a change of the default cannot silently change what the committed files reproduce."""
+STUDY_DT_FRACTION = default(Integration, "dt_fraction")
+"""Time-step factor (``Integration.dt_fraction``) of the committed campaign files in ``book/data/beyond/`` and of
+their calibration records: the default, one value (its declaration in :mod:`liqdem.params`).  A campaign spec
+names it only where it grids the step or pins it on purpose; a test holds the default against the step the
+committed files record, so that a change of the default cannot silently change what they reproduce."""
 
 DEFAULT_MU_PREP_SOURCE = "calibrated"
 """The μ_prep source of :func:`case` (and of the CLI) when none is given."""
