@@ -88,8 +88,9 @@ def default_threads(n_particles: int) -> int:
 
 def sample_key(c: Case) -> str:
     from .protocols.preparation import PROTOCOL_VERSION
-    return json.dumps({"material": c.to_dict()["material"], "integration": c.to_dict()["integration"],
-                       "preparation": c.to_dict()["preparation"], "seed": c.seed,
+    cfg = json.loads(c.config)
+    return json.dumps({"material": cfg["material"], "integration": cfg["integration"],
+                       "preparation": cfg["preparation"], "seed": c.seed,
                        "protocol_version": PROTOCOL_VERSION}, sort_keys=True)
 
 
@@ -232,7 +233,7 @@ def _checkpoint_to_resume(c: Case, out: Path, restart_on_mismatch: bool) -> xr.D
     ck = read_checkpoint(out)
     if ck is None:
         return None
-    diffs = config_differences(json.loads(ck.attrs["run_config"]), json.loads(json.dumps(c.to_dict())))
+    diffs = config_differences(json.loads(ck.attrs["run_config"]), json.loads(c.config))
     if diffs and restart_on_mismatch:
         remove_partial(out)
         return None
@@ -291,7 +292,7 @@ def _run_case(c, out_dir, out, resume, restart, restart_on_mismatch, allow_uncon
     numba.set_num_threads(default_threads(sim.n_particles))
     e0 = float(sattrs["void_ratio"])
     t0 = time.perf_counter()
-    config = json.dumps(c.to_dict(), sort_keys=True)
+    config = c.config
     target = CheckpointTarget(out, {"run_config": config, "test_id": c.test_id, "sample_file": spath.name,
                                     "sample_key": sattrs.get("preparation_key", ""),
                                     "sample_digest": sattrs["sample_digest"]})

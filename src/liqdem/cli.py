@@ -9,7 +9,6 @@ with 3, a failed write (a full disk, an I/O error) with 4.  Warnings are one lin
 from __future__ import annotations
 
 import argparse
-import json
 import re
 import sys
 import warnings
@@ -319,7 +318,7 @@ def _up_to_date(out: Path, c) -> bool:
         return False
     # a file of another schema layout (major.minor) is rerun: it lacks what this version writes
     same_layout = str(ds.attrs.get("schema_version")).rsplit(".", 1)[0] == SCHEMA_VERSION.rsplit(".", 1)[0]
-    return same_layout and ds.attrs.get("config") == json.dumps(c.to_dict(), sort_keys=True)
+    return same_layout and ds.attrs.get("config") == c.config
 
 
 def _cases(args, tests):

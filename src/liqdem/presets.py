@@ -7,6 +7,7 @@ with its reason in the docstring (see also ``book/model.md``).
 from __future__ import annotations
 
 import dataclasses
+import functools
 import json
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -149,6 +150,12 @@ class Case:
     def to_dict(self) -> dict:
         """The configuration (every field but ``sources``), as files store it and keys hash it."""
         return {f.name: config_dict(getattr(self, f.name)) for f in dataclasses.fields(self) if f.name != "sources"}
+
+    @functools.cached_property
+    def config(self) -> str:
+        """The configuration as the files store it (their ``config`` attribute): :meth:`to_dict` as JSON text,
+        keys sorted, made once."""
+        return json.dumps(self.to_dict(), sort_keys=True)
 
 
 def check_rules(c: Case) -> Case:

@@ -206,7 +206,7 @@ def same_config(ds: xr.Dataset, kw) -> bool:
     """True if the history ``ds`` was made with the case ``kw`` (a resolved case, or the arguments of
     :func:`liqdem.presets.case`): its ``config`` attribute is the case's configuration."""
     try:
-        return ds.attrs.get("config") == json.dumps(as_case(kw).to_dict(), sort_keys=True)
+        return ds.attrs.get("config") == as_case(kw).config
     except ParameterError:
         return False
 
