@@ -8,7 +8,7 @@ import pytest
 
 from liqdem import api, knobs, presets
 from liqdem.campaign import parse_spec
-from liqdem.cli import _case, build_parser
+from liqdem.cli import _case, _cases, build_parser
 from liqdem.params import ParameterError
 
 
@@ -48,6 +48,11 @@ def test_each_value_is_checked_once_on_every_path(monkeypatch):
     ns = build_parser().parse_args(["run", "UC1", "--out", "o", "--mu-prep", "0.1", "--mu-prep-source", "paper"])
     c = _case(ns, "UC1")
     assert calls == ["--mu-prep", "--mu-prep-source"] and c.sources["mu_prep"] == "user (--mu-prep)"
+    calls.clear()
+    ns = build_parser().parse_args(["run", "all", "--out", "o", "--p0", "80"])
+    assert list(_cases(ns, presets.TESTS)) == list(presets.TESTS)
+    assert calls[0] == "--p0" and len(calls) == 5        # the option once for the four tests, and the value
+    assert all(c.startswith("mu_prep of sample UC") for c in calls[1:])   # read from the calibration once each
     calls.clear()
     spec = parse_spec({"name": "x", "out": "o", "grid": {"mu_prep": [0.1, 0.11]},
                        "overrides": {"mu_prep_source": "paper"}})

@@ -221,10 +221,16 @@ def _bar(quiet, total, desc, unit):
     return tqdm(total=total, desc=desc, unit=unit, leave=True, dynamic_ncols=True, file=sys.stderr)
 
 
-def _case(args, test):
-    """The case of ``test`` with the knob options of ``args``, each checked once against its range, in the
-    option's unit (:func:`liqdem.knobs.given_of_args`), and resolved (:func:`liqdem.presets.resolve`)."""
-    given = knobs.given_of_args(args, PREPARATION_KNOBS + (TEST_KNOBS if hasattr(args, "q_amp") else ()))
+def _given(args) -> dict:
+    """The knob options of ``args``, each checked once against its range, in the option's unit
+    (:func:`liqdem.knobs.given_of_args`)."""
+    return knobs.given_of_args(args, PREPARATION_KNOBS + (TEST_KNOBS if hasattr(args, "q_amp") else ()))
+
+
+def _case(args, test, given: dict | None = None):
+    """The case of ``test`` with the knob options of ``args`` (``given``: those of :func:`_given`, read once
+    for every test of a command), resolved (:func:`liqdem.presets.resolve`)."""
+    given = _given(args) if given is None else given
     return resolve({"test_id": knobs.Given(test, "test"), **given})
 
 
@@ -323,10 +329,10 @@ def _up_to_date(out: Path, c) -> bool:
 
 def _cases(args, tests):
     """Every case asked for, built (and so checked, once) before any of them runs."""
-    cases = {}
+    cases, given = {}, _given(args)
     for t in tests:
         try:
-            cases[t] = _case(args, t)
+            cases[t] = _case(args, t, given)
         except ParameterError as exc:
             raise ParameterError(f"{t}: {exc}" + (" (run all includes it; run the tests one by one)"
                                                   if args.test == "all" else "")) from None
