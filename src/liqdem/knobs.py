@@ -127,16 +127,16 @@ KNOBS: tuple[Knob, ...] = (
     Knob("scale", spec(None, "Sample size in particles: " + ", ".join(f"{k} = {n}" for k, n in SCALES.items()) + ".",
                        choices=tuple(SCALES)), flag="--scale", campaign="scale", grid=True),
     Knob("q_amp", _declared(CyclicConfig, "q_amplitude"), flag="--q-amp", campaign="q_amp_kpa", grid=True,
-         scale=1e3, unit="kPa", tests=CYCLIC, supported=(1e2, 1e7),
-         default_from=PAPER, why="below 0.1 kPa (CSR 5e-4 at 100 kPa) the servo's target is within the noise of q; the amplitude "
+         scale=1e3, unit="kPa", tests=CYCLIC, supported=(1e2, 1e7), default_from=PAPER,
+         why="below 0.1 kPa (CSR 5e-4 at 100 kPa) the servo's target is within the noise of q; the amplitude "
              "is also at most 10 p'0 (checked with p'0)"),
     Knob("csr", spec("1", "Cyclic stress ratio CSR = q_amp/(2 p'0): the amplitude follows p'0; give it or q_amp, "
                           "not both.", gt=0.0, le=5.0),
-         flag="--csr", campaign="csr", tests=CYCLIC, supported=(5e-4, 5.0),
-         default_from=PAPER, why="the amplitude is at most 10 p'0 (no sample carries more) and at least 0.1 kPa at 100 kPa"),
+         flag="--csr", campaign="csr", tests=CYCLIC, supported=(5e-4, 5.0), default_from=PAPER,
+         why="the amplitude is at most 10 p'0 (no sample carries more) and at least 0.1 kPa at 100 kPa"),
     Knob("mu_prep", _declared(PreparationConfig, "mu_prep"), flag="--mu-prep", campaign="mu_prep", grid=True,
-         supported=(0.0, TABLE1.friction),
-         default_from=PAPER, why="the friction during the compression to 20 kPa is lowered below the test's 0.32 to make the "
+         supported=(0.0, TABLE1.friction), default_from=PAPER,
+         why="the friction during the compression to 20 kPa is lowered below the test's 0.32 to make the "
              "sample denser (0: frictionless, the densest)"),
     Knob("boundary", _declared(PreparationConfig, "boundary"), flag="--boundary", campaign="boundary", grid=True),
     Knob("lever_arm", _declared(RollingResistance, "lever_arm"), flag="--lever-arm", campaign="lever_arm",
@@ -175,8 +175,8 @@ KNOBS: tuple[Knob, ...] = (
     Knob("rearrangement", _declared(PreparationConfig, "rearrangement"), flag="--rearrangement",
          campaign="rearrangement"),
     Knob("p0", _declared(PreparationConfig, "p_high"), flag="--p0", campaign="p0_kpa", scale=1e3, unit="kPa",
-         supported=(1e3, 1e6),
-         default_from=PAPER, why="below 1 kPa the preparation does not converge, above 1 MPa the contact overlaps leave the "
+         supported=(1e3, 1e6), default_from=PAPER,
+         why="below 1 kPa the preparation does not converge, above 1 MPa the contact overlaps leave the "
              "small-overlap Hertz law (no grain crushing in the model)"),
     Knob("axial_strain_max", _declared(MonotonicConfig, "axial_strain_max"), flag="--axial-strain-max",
          campaign="axial_strain_max", tests=MONOTONIC, supported=(1e-4, 0.6),

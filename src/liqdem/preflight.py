@@ -2,8 +2,9 @@
 the scheduler.
 
 The knobs' options are checked once, by the case they build (:func:`liqdem.knobs.given_of_args`,
-:class:`liqdem.presets.Case`).  Every check raises :class:`~liqdem.params.ParameterError` with one line that names the option
-and its supported range (or why the output cannot be written); none of them writes anything.
+:class:`liqdem.presets.Case`).  Every check raises :class:`~liqdem.params.ParameterError` with one line
+that names the option and its supported range (or why the output cannot be written); none of them writes
+anything.
 
 The ranges of the knobs are stated in :mod:`liqdem.knobs` (one place for the command line, the
 campaign specs and :func:`liqdem.presets.case`); the evidence for the narrowest ones comes from the

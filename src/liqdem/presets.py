@@ -228,7 +228,8 @@ def resolve(given: Mapping[str, knobs.Given]) -> Case:
     prep = _preparation(v, sources, sample_of(test_id), scale, boundary, lever_arm, rolling_radius)
     mono, cyc = _loading(v, test_id, prep.p_high)
     it = integration() if "dt_fraction" not in v else integration().replace(dt_fraction=v["dt_fraction"])
-    mat = material(lever_arm, rolling_radius=rolling_radius, rolling_limit_scale=v.get("rolling_limit_scale", 1.0))
+    s = v.get("rolling_limit_scale", default(RollingResistance, "limit_scale"))
+    mat = material(lever_arm, rolling_radius=rolling_radius, rolling_limit_scale=s)
     return Case(test_id, scale, int(v.get("seed", DEFAULT_SEED)), mat, it, prep, mono, cyc, sources)
 
 

@@ -35,6 +35,7 @@ from pathlib import Path
 from .. import knobs
 from ..params import ParameterError
 from ..paramspec import shown
+from ..presets import DEFAULT_SCALE, DEFAULT_SEED
 
 MAX_CASES = 10_000
 """The most grid points a spec may make (each one a simulation of minutes to hours): a larger grid is
@@ -44,7 +45,9 @@ MAX_SPEC_BYTES = 1 << 20
 
 GRID_NAMES = knobs.grid_names()
 """The names a grid may hold (:mod:`liqdem.knobs`), in the order of a combined file's dimensions."""
-GRID_DEFAULTS = {n: None for n in GRID_NAMES} | {"test": "UC1", "seed": 1, "scale": "quick"}
+GRID_DEFAULTS = {n: None for n in GRID_NAMES} | {"test": "UC1", "seed": DEFAULT_SEED, "scale": DEFAULT_SCALE}
+"""The value of each grid name a spec does not grid: UC1, the case's default seed and scale, and None (the case's
+default) for the others."""
 OVERRIDES = knobs.override_names() + ("prepare_only",)
 """The names an ``overrides`` mapping may hold: the knobs (:mod:`liqdem.knobs`) and ``prepare_only``
 (true: every case is its sample's preparation, nothing is sheared)."""
