@@ -89,3 +89,16 @@ def test_campaign_help_lists_every_grid_and_override_name():
     words = set(CAMPAIGN_EPILOG.replace(",", " ").split())
     assert set(knobs.grid_names()) <= words and set(knobs.override_names()) <= words
     assert {"rolling_limit_scale", "stage_timing", "prepare_only"} <= words
+
+
+def test_each_parameter_object_of_a_case_is_made_and_checked_once(monkeypatch):
+    import collections
+
+    from liqdem import paramspec
+    made = collections.Counter()
+    validate = paramspec.validate
+    monkeypatch.setattr(paramspec, "validate", lambda obj: made.update([type(obj).__name__]) or validate(obj))
+    presets.case("UC1", "ci", 1, p0=80e3, mu_prep=0.1, preparation_inertial_number=1e-4, axial_strain_max=0.1)
+    presets.case("UC1-cyclic", "ci", 1, max_cycles=5, cyclic_inertial_number=1e-4)
+    assert made == {"PreparationConfig": 2, "MonotonicConfig": 1, "CyclicConfig": 1, "Integration": 2,
+                    "RollingResistance": 2, "Material": 2}

@@ -227,7 +227,7 @@ def resolve(given: Mapping[str, knobs.Given]) -> Case:
     sources.update({n: (g.source if g.source != USER else f"{USER} ({g.label})") for n, g in given.items()})
     prep = _preparation(v, sources, sample_of(test_id), scale, boundary, lever_arm, rolling_radius)
     mono, cyc = _loading(v, test_id, prep.p_high)
-    it = integration() if "dt_fraction" not in v else integration().replace(dt_fraction=v["dt_fraction"])
+    it = Integration(**({"dt_fraction": v["dt_fraction"]} if "dt_fraction" in v else {}))
     s = v.get("rolling_limit_scale", default(RollingResistance, "limit_scale"))
     mat = material(lever_arm, rolling_radius=rolling_radius, rolling_limit_scale=s)
     return Case(test_id, scale, int(v.get("seed", DEFAULT_SEED)), mat, it, prep, mono, cyc, sources)
@@ -275,59 +275,50 @@ def _calibrated(v, sources, sid, boundary, lever_arm, rolling_radius):
 
 
 def _preparation(v, sources, sid, scale, boundary, lever_arm, rolling_radius) -> PreparationConfig:
-    """The preparation of the case: the paper's μ_prep, or the calibrated one, and the knobs given."""
-    prep = PreparationConfig(n_particles=v.get("n_particles") or SCALES[scale], mu_prep=MU_PREP[sid], servo_gain=50.0)
+    """The preparation of the case: the paper's μ_prep, or the calibrated one, and the knobs given; made once
+    (so its declaration checks it once)."""
+    dflt = functools.partial(default, PreparationConfig)
+    kw = {"n_particles": v.get("n_particles") or SCALES[scale], "mu_prep": MU_PREP[sid], "servo_gain": 50.0}
     mu_prep = v.get("mu_prep")
     if v.get("mu_prep_source", DEFAULT_MU_PREP_SOURCE) == "calibrated":
         mu_prep, cloud = _calibrated(v, sources, sid, boundary, lever_arm, rolling_radius)
         if cloud is not None:
-            prep = prep.replace(initial_solid_fraction=cloud)
+            kw["initial_solid_fraction"] = cloud
     if mu_prep is not None:
-        prep = prep.replace(mu_prep=mu_prep)
-    for name, field in (("initial_solid_fraction", "initial_solid_fraction"), ("rearrangement", "rearrangement"),
-                        ("stage_timing", "stage_timing")):
-        if name in v:
-            prep = prep.replace(**{field: v[name]})
-    if boundary != prep.boundary:
-        prep = prep.replace(boundary=boundary)
+        kw["mu_prep"] = mu_prep
+    kw.update({n: v[n] for n in ("initial_solid_fraction", "rearrangement", "stage_timing") if n in v})
+    kw["boundary"] = boundary
     if "rest_speed_ratio" in v:
-        if prep.rearrangement != "rest":
+        if kw.get("rearrangement", dflt("rearrangement")) != "rest":
             raise ParameterError("rest_speed_ratio applies to rearrangement='rest' only")
-        prep = prep.replace(rest_speed_ratio=v["rest_speed_ratio"])
+        kw["rest_speed_ratio"] = v["rest_speed_ratio"]
     if "preparation_inertial_number" in v:
-        prep = prep.replace(inertial_number=v["preparation_inertial_number"])
-        slow = 0.5 * PreparationConfig().inertial_number / v["preparation_inertial_number"]
+        kw["inertial_number"] = v["preparation_inertial_number"]
+        slow = 0.5 * dflt("inertial_number") / v["preparation_inertial_number"]
         if slow > 1.0:
-            prep = prep.replace(max_stage_steps=int(round(prep.max_stage_steps * slow)))
+            kw["max_stage_steps"] = int(round(dflt("max_stage_steps") * slow))
     if "wall_friction" in v:
         if boundary != "walls":
             raise ParameterError("wall_friction applies to boundary='walls' only")
-        prep = prep.replace(wall_friction=v["wall_friction"])
+        kw["wall_friction"] = v["wall_friction"]
     if "p0" in v:
-        prep = prep.replace(p_high=v["p0"], p_low=min(prep.p_low, v["p0"]))
-    return prep
+        kw.update(p_high=v["p0"], p_low=min(dflt("p_low"), v["p0"]))
+    return PreparationConfig(**kw)
 
 
 def _loading(v, test_id: str, p0: float):
-    """(MonotonicConfig or None, CyclicConfig or None) of the test with the knobs given."""
-    mono = cyc = None
+    """(MonotonicConfig or None, CyclicConfig or None) of the test with the knobs given, each made once."""
     q_amp, csr = v.get("q_amp"), v.get("csr")
     if q_amp is not None and csr is not None:
         raise ParameterError(f"q_amp = {q_amp / 1e3:g} kPa and csr = {csr:g}: give one of them (CSR = q_amp / (2 p'0))")
     if test_id == "UC1-cyclic":
-        cyc = CyclicConfig(q_amplitude=cyclic_amplitude(p0, q_amp, csr))
-        if "max_cycles" in v:
-            cyc = cyc.replace(max_cycles=v["max_cycles"])
-        if "cyclic_inertial_number" in v:
-            cyc = cyc.replace(inertial_number=v["cyclic_inertial_number"])
         if "axial_strain_max" in v or "monotonic_inertial_number" in v:
             raise ParameterError("axial_strain_max and monotonic_inertial_number apply to the monotonic tests only")
-        return mono, cyc
+        names = {"max_cycles": "max_cycles", "cyclic_inertial_number": "inertial_number"}
+        return None, CyclicConfig(q_amplitude=cyclic_amplitude(p0, q_amp, csr),
+                                  **{f: v[n] for n, f in names.items() if n in v})
     if any(n in v for n in ("q_amp", "csr", "max_cycles", "cyclic_inertial_number")):
         raise ParameterError("q_amp, csr, max_cycles and cyclic_inertial_number apply to UC1-cyclic only")
-    mono = MonotonicConfig(p_liquefied=1e3 * p0 / TABLE1.p0)  # 1 % of p'0: 1 kPa at 100 kPa
-    if "monotonic_inertial_number" in v:
-        mono = mono.replace(inertial_number=v["monotonic_inertial_number"])
-    if "axial_strain_max" in v:
-        mono = mono.replace(axial_strain_max=v["axial_strain_max"])
-    return mono, cyc
+    names = {"monotonic_inertial_number": "inertial_number", "axial_strain_max": "axial_strain_max"}
+    return MonotonicConfig(p_liquefied=1e3 * p0 / TABLE1.p0,            # 1 % of p'0: 1 kPa at 100 kPa
+                           **{f: v[n] for n, f in names.items() if n in v}), None
