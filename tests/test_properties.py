@@ -139,7 +139,7 @@ def test_campaign_specs_are_refused_in_one_line_or_give_valid_cases(field, value
         return
     for pt in spec.cases():
         try:
-            c = api.check_case(presets.case(**case_kwargs(pt, spec.overrides)))
+            c = presets.case(**case_kwargs(pt, spec.overrides))
         except ParameterError as exc:  # a case that cannot be configured fails alone, with one line
             assert "\n" not in str(exc)
             continue

@@ -234,12 +234,12 @@ def run(jobs: list[Job], work: Path, out: Path, workers: int = 2, quiet: bool = 
     The table is rewritten (atomically) whenever a sample is finished, in job order, so a run stopped part
     way leaves the jobs done so far in ``out``; a rerun reuses their sample files and goes on.  Raises
     RuntimeError naming the preparations that failed (the others are in the table)."""
-    from ..api import check_case, shared_sample_path
+    from ..api import shared_sample_path
     from ..campaign import prepare_samples
     from ..ncio import write_dataset
     work.mkdir(parents=True, exist_ok=True)
     kws = [case_kwargs(j) for j in jobs]
-    files = [shared_sample_path(check_case(case_of(j)), work) for j in jobs]
+    files = [shared_sample_path(case_of(j), work) for j in jobs]
     rows: dict[int, dict] = {}
 
     def done(sample_file, error):
