@@ -58,3 +58,17 @@ def test_stage_b_specs_are_valid_campaign_specs_at_the_rules_mu_prep(tmp_path):
     assert spec.grid["test"] == ("UC1-cyclic",) and spec.overrides["dt_fraction"] == 0.2
     with pytest.raises(ValueError, match="beyond the sweep at s = 0.6"):
         rolling_scale.stage_b_specs({0.6: {"UC1": math.nan}})
+
+
+def test_book_values_apply_the_rule_to_the_files_of_a_folder(tmp_path):
+    import shutil
+    from liqdem.studies.sources import repo_root
+    shutil.copy(repo_root() / "book" / "data" / "beyond" / "rolling_scale_map.nc", tmp_path)
+    _band([0.73, 0.735, 0.74], [0.74, 0.745, 0.75]).to_netcdf(tmp_path / "rolling_scale_band.nc")
+    _cyclic(0.25, [5, 7, 6]).to_netcdf(tmp_path / "rolling_scale_cyclic_s0p25.nc")
+    v = rolling_scale.book_values(tmp_path)
+    assert v["case"] == "none" and v["values"]["rs_s_star"] == "none"     # every boundary of the map lies above 0.74
+    assert v["values"]["rs_middle"] == "0.7400" and v["values"]["rs_band_seeds"] == "1 / 2 / 3"
+    assert v["values"]["rs_n_cases"] == 48 and v["values"]["rs_s_min"] == "0.25"
+    assert float(v["values"]["rs_gap"]) > 0 and v["n_l"][0.25].tolist() == [5, 7, 6]
+    assert v["table"][0][0][6] == "5 7 6" and math.isfinite(v["mu_prep"][0.25]["UC1"])

@@ -113,3 +113,43 @@ def stage_b_specs(mu_prep: dict, seeds=(1, 2, 3)) -> dict:
             "  dt_fraction: 0.2          # the step of stage A",
             ""])
     return out
+
+
+CALIBRATION_TARGETS = ("UC1", "UC2", "UC3")
+
+
+def book_values(beyond) -> dict:
+    """Everything the model chapter shows of the map, from the committed files in ``beyond``
+    (``rolling_scale_map.nc``, ``rolling_scale_band.nc``, ``rolling_scale_map_dense.nc`` and stage B's
+    ``rolling_scale_cyclic_s*.nc`` where present): ``outcome`` (:func:`.flow_boundary.rule_outcome`),
+    ``mu_prep`` per s, ``n_l`` per s, ``table`` (rows, header), ``case`` ("picked" or "none") and the
+    glue ``values``.  The quick-scale targets of μ_prep are those of the default's calibration record."""
+    import json
+    from pathlib import Path
+
+    import xarray as xr
+
+    from .. import presets
+    from .flow_boundary import mu_prep_per_scale, rule_outcome
+    beyond = Path(beyond)
+    m = xr.load_dataset(beyond / "rolling_scale_map.nc")
+    out = rule_outcome(m, xr.load_dataset(beyond / "rolling_scale_band.nc"))
+    dense = beyond / "rolling_scale_map_dense.nc"
+    rec = json.loads(presets.calibration_file("walls", "contact_radius", "quick").read_text())
+    targets = {k: rec["targets"][k] for k in CALIBRATION_TARGETS}
+    mu = mu_prep_per_scale([m] + ([xr.load_dataset(dense)] if dense.exists() else []), targets)
+    n_l = n_l_per_scale([xr.load_dataset(f) for f in sorted(beyond.glob("rolling_scale_cyclic_s*.nc"))])
+    inside = [r for r in out["rows"] if r["interior"].inside]
+    weakest = min(inside, key=lambda r: r["s"]) if inside else None
+    b, p = out["band"], out["pick"]
+    values = {"rs_n_cases": int(sum(r["interior"].n for r in out["rows"])),
+              "rs_band_seeds": " / ".join(str(k) for k in b["UC3"]["seeds"]),
+              "rs_band_uc2": f"{b['UC2']['e_interior']:.4f}", "rs_band_uc3": f"{b['UC3']['e_interior']:.4f}",
+              "rs_middle": f"{p['middle']:.4f}", "rs_s_star": f"{p['s']:.3g}" if math.isfinite(p["s"]) else "none",
+              "rs_eb_max": f"{max(r['interior'].e_b for r in inside):.4f}" if inside else "–",
+              "rs_eb_min": f"{weakest['interior'].e_b:.4f}" if weakest else "–",
+              "rs_s_min": f"{weakest['s']:g}" if weakest else "–",
+              "rs_gap": f"{weakest['interior'].e_b - p['middle']:.3f}" if weakest else "–",
+              "rs_other": ", ".join(f"s = {s:g}" for s in out["other_reading"]) or "no s of the map"}
+    return {"outcome": out, "mu_prep": mu, "n_l": n_l, "table": map_table(out, mu, n_l),
+            "case": "picked" if math.isfinite(p["s"]) else "none", "values": values}
