@@ -149,7 +149,8 @@ def pick_scale(rows: list[dict], band: tuple[float, float]) -> dict:
     sides = sorted({("above" if r["interior"].e_b > middle else "below") if r["interior"].inside else
                     r["interior"].side for r in rows})
     return {"s": math.nan, "middle": middle,
-            "why": f"no crossing of {middle:.4f}: the boundaries lie {' / '.join(sides) or 'nowhere'} of it"}
+            "why": f"no crossing of {middle:.4f}: " + (f"every boundary of the map lies {sides[0]} it" if sides in (["above"], ["below"])
+                                                   else f"the boundaries are {' / '.join(sides) or 'nowhere'}")}
 
 
 def band(ds, interior: str = "void_ratio_interior_2d50") -> dict:
