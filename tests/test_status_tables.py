@@ -8,7 +8,7 @@ import xarray as xr
 
 from liqdem import claims
 from liqdem.claims.spec import ClaimResult
-from liqdem.studies import status_tables
+from liqdem.studies import outcomes, status_tables
 
 BEYOND = Path(__file__).resolve().parents[1] / "book" / "data" / "beyond"
 
@@ -23,13 +23,47 @@ def test_a_claim_holds_in_an_ensemble_when_reproduced_in_most_decided_seeds():
     assert not status_tables.holds(col, "c") and not status_tables.holds(col, "d")
 
 
-def test_the_committed_paper_size_ensemble_holds_four_claims():
+def test_the_committed_paper_size_ensemble_holds_four_claims_and_partly_reproduces_six():
     paper = status_tables.load_ensembles(BEYOND)["paper"]
     v = status_tables.at_paper_size(paper)
-    assert v["n_claims"] == 12 and len(v["held"]) == 4
-    assert "UC2-quasi-steady-state" in v["held"] and "UC3-static-liquefaction" in v["missed"]
-    assert not set(v["held"]) & set(v["missed"]) and "fn-tracks-p-over-Z" not in v["held"] + v["missed"]
-    assert status_tables.at_paper_size(None) == {"n_claims": 12, "held": [], "missed": []}
+    assert v["n_claims"] == 12 and len(v["held"]) == 4 and len(v["partly"]) == 6
+    assert v["not"] == ["UC3-static-liquefaction", "UC1-cyclic-ninth-cycle"]
+    assert "UC2-quasi-steady-state" in v["held"] and "UC3-force-trends" in v["partly"]  # ≈ ≈ ≈: partly, not 'not'
+    groups = v["held"] + v["partly"] + v["not"]
+    assert len(set(groups)) == len(groups) == 12 and "fn-tracks-p-over-Z" not in groups
+    assert all(status_tables.holds(outcomes.column(paper), c) for c in v["held"])
+    assert status_tables.at_paper_size(None) == {"n_claims": 12, "verdict": {}, "held": [], "partly": [], "not": []}
+    marks = status_tables.verdict_marks(v, "not")
+    assert repr(marks) == "UC3-static-liquefaction, UC1-cyclic-ninth-cycle"
+    assert marks._repr_html_().count('data-scope="paper" data-verdict="not"') == 2
+
+
+def test_the_scorecard_marks_every_outcome_with_its_scope():
+    ens = status_tables.load_ensembles(BEYOND)
+    results = [_result("UC3-static-liquefaction", "reproduced"),
+               _result("fn-tracks-p-over-Z", "reproduced", pearson_r={"UC1": 0.99, "UC3": 0.97}, walled_tests=["UC1"])]
+    rows = status_tables.scorecard(results, ens["quick"], ens["paper"])
+    assert rows[0][0] == "UC3-static-liquefaction" and rows[1][0].endswith("(correlation only, see below)")
+    assert 'data-scope="build" data-verdict="reproduced">✔</span>' in rows[0][1]
+    assert 'data-scope="paper" data-verdict="not">0 of 3  (✘ ✘ ✘)</span>' in rows[0][3]
+    assert 'data-claim="UC3-static-liquefaction" data-scope="quick" data-verdict="reproduced"' in rows[0][2]
+
+
+def test_the_verification_note_says_what_the_outcome_rests_on():
+    walled = _result("fn-tracks-p-over-Z", "reproduced", pearson_r={"UC1": 0.99, "UC3": 0.97}, walled_tests=["UC1", "UC3"])
+    v = status_tables.verification(walled)
+    assert v == {"r_min": 0.97, "identity_checked": False, "walled": ["UC1", "UC3"], "snapshots": 0}
+    note = repr(status_tables.verification_note([_result("UC1-force-trends", "reproduced"), walled]))
+    assert note.startswith("its ✔ on this build says only that") and "not checked on the walled files (UC1, UC3)" in note
+    periodic = _result("fn-tracks-p-over-Z", "reproduced", pearson_r={"UC1": 0.99}, identity_snapshots=12)
+    assert status_tables.verification(periodic)["identity_checked"]
+    assert "holds at 12 snapshots" in repr(status_tables.verification_note([periodic]))
+    assert status_tables.verification(_result("UC1-force-trends", "reproduced")) is None
+
+
+def test_the_sizes_of_the_scales_are_written_as_the_book_writes_them():
+    assert {k: repr(v) for k, v in status_tables.scale_sizes().items()} == {
+        "n_particles_paper": "13 528", "n_particles_quick": "4000", "n_particles_ci": "1000"}
 
 
 def test_the_runs_of_a_file_combined_part_way_name_the_tests_it_lacks():

@@ -1,6 +1,7 @@
 """The rendered book read as a reader sees it (run by ``make book`` after the build; skipped when no
 build is there): no error shown in a page, no Markdown left raw in the text, every table inside a
-scroll container, every chapter opening with its verdict box.  A figure without axis labels is an
+scroll container, every chapter opening with its verdict box, and no claim given two verdicts on one
+scope by the verdict marks of the pages (``liqdem.studies.verdicts``).  A figure without axis labels is an
 error (``studies.figures.style``): it fails its cell, or stands in its page, which fails here.
 
 ``LIQDEM_BOOK_HTML`` names the built HTML folder (default ``book/_build/html``).
@@ -67,6 +68,13 @@ def unscrolled_tables(page) -> list[str]:
     return bad
 
 
+def verdict_conflicts(pages) -> list[str]:
+    """The (claim, scope) pairs that the pages' verdict marks give more than one verdict
+    (:func:`liqdem.studies.verdicts.disagreements`); ``pages``: {name: html or path}."""
+    from liqdem.studies.verdicts import disagreements
+    return disagreements({k: v if isinstance(v, str) else v.read_text(encoding="utf-8") for k, v in pages.items()})
+
+
 def tracebacks(page) -> list[str]:
     """The error tracebacks a page shows (a cell, or a figure's display, that failed)."""
     text = _main(_soup(page)).get_text(" ")
@@ -88,6 +96,12 @@ def test_the_checks_catch_what_they_look_for():
     assert unscrolled_tables(page) == ["wide"]
     assert raw_markup("<article><p>plain text, 2 * 3 = 6</p></article>") == []
     assert len(tracebacks("<article><pre>Traceback (most recent call last):\n  File x</pre></article>")) == 1
+    from liqdem.studies.verdicts import disagreements, span
+    one = f"<article><p>{span('UC3-static-liquefaction', 'paper', 'not reproduced', 'not reproduced')}</p></article>"
+    other = f"<article><td>{span('UC3-static-liquefaction', 'paper', 'partly', '0 of 3 (≈ ≈ ≈)')}</td></article>"
+    quick = f"<article><td>{span('UC3-static-liquefaction', 'quick', 'reproduced', '4 of 5')}</td></article>"
+    assert verdict_conflicts({"status": one, "model": one, "beyond": quick}) == []
+    assert len(verdict_conflicts({"status": one, "model": other})) == 1 == len(disagreements({"x": one + other}))
 
 
 @built
@@ -112,3 +126,9 @@ def test_every_chapter_opens_with_its_verdict(page):
     first_heading = main.find(["h2"])
     assert box is not None, f"{page.name}: no 'In short' box"
     assert first_heading is None or box.sourceline < first_heading.sourceline, f"{page.name}: the box is not first"
+
+
+@built
+def test_no_claim_has_two_verdicts_on_one_scope():
+    bad = verdict_conflicts({p.stem: p for p in pages})
+    assert not bad, "claims stated with two verdicts on one scope: " + " | ".join(bad[:5])

@@ -181,13 +181,16 @@ def html_table(rows, header, escape=True, cls=""):
 OUTCOME_STYLE = {"reproduced": ("✔", "#1a7f37"), "partly": ("≈", "#9a6700"), "not reproduced": ("✘", "#cf222e")}
 
 
-def claims_table(results):
-    """The claims as an HTML table: outcome (symbol and word, coloured), claim, paper, ours."""
+def claims_table(results, scope=None):
+    """The claims as an HTML table: outcome (symbol and word, coloured), claim, paper, ours.  With ``scope``
+    (:data:`liqdem.studies.verdicts.SCOPES`) each outcome is also a verdict mark of that scope."""
     import html as _h
+    from .verdicts import span
     rows = []
     for r in results:
         sym, col = OUTCOME_STYLE[r.outcome]
-        badge = f'<span style="color:{col};font-weight:bold;white-space:nowrap">{sym} {_h.escape(r.outcome)}</span>'
+        word = f"{sym} {_h.escape(r.outcome)}" if scope is None else span(r.claim_id, scope, r.outcome, f"{sym} {r.outcome}")
+        badge = f'<span style="color:{col};font-weight:bold;white-space:nowrap">{word}</span>'
         rows.append([f"{badge}<br><code>{_h.escape(r.claim_id)}</code>", _h.escape(r.paper_statement),
                      _h.escape(r.our_result)])
     return html_table(rows, ["outcome and claim", "the paper", "our data"], escape=False, cls="liqdem-claims")

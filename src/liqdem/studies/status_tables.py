@@ -10,12 +10,13 @@ more than half of the seeds in which it is decided (:func:`outcomes.column`).
 from __future__ import annotations
 
 import json
+import math
 from pathlib import Path
 
 import xarray as xr
 
 from .. import claims
-from . import outcomes
+from . import outcomes, verdicts
 from .ensemble import seeds_per_test
 from .figures import Plain, seed_span
 
@@ -40,12 +41,66 @@ def holds(column: dict, claim_id: str) -> bool:
 
 
 def at_paper_size(paper: xr.Dataset | None) -> dict:
-    """The verdict of the paper-size ensemble: ``n_claims`` (the paper's claims), ``held`` (the claims that
-    hold, :func:`holds`) and ``missed`` (the claims it decides that do not); empty lists without a file."""
+    """The verdict of the paper-size ensemble on the paper's claims (:func:`verdicts.ensemble`: a claim holds
+    when most of its decided seeds reproduce it, is partly reproduced when most at least partly do):
+    ``n_claims``, ``verdict`` ({claim: outcome} of the claims the file decides), ``held``, ``partly`` and
+    ``not`` (their claims, in registry order; ``held`` also :func:`holds`); empty without a file."""
     col = outcomes.column(paper)
     ids = [c.claim_id for c in paper_claims()]
-    held = [c for c in ids if holds(col, c)]
-    return {"n_claims": len(ids), "held": held, "missed": [c for c in ids if c in col and c not in held]}
+    got = {c: v for c in ids if (v := verdicts.ensemble(col.get(c))) is not None}
+    return {"n_claims": len(ids), "verdict": got, "held": [c for c in ids if got.get(c) == "reproduced"],
+            "partly": [c for c in ids if got.get(c) == "partly"], "not": [c for c in ids if got.get(c) == "not reproduced"]}
+
+
+def verdict_marks(verdict: dict, key: str, scope: str = "paper") -> verdicts.Marks:
+    """The claims of one group of :func:`at_paper_size` (``key``: held, partly, not) as verdict marks."""
+    return verdicts.Marks([verdicts.Mark(c, scope, verdict["verdict"][c]) for c in verdict[key]])
+
+
+def scorecard(results, quick: xr.Dataset | None, paper: xr.Dataset | None) -> list[list[str]]:
+    """The rows of :func:`outcomes.headline` (HTML, for ``html_table(..., escape=False)``), each outcome a
+    verdict mark: this build's (scope ``build``) and each ensemble's by :func:`verdicts.ensemble` (scopes
+    ``quick``, ``paper``).  A claim whose criterion was met only in part of what it checks says so in its
+    name cell (:func:`verification`)."""
+    import html
+    cols = {"quick": outcomes.column(quick), "paper": outcomes.column(paper)}
+    rows = []
+    for r, (cid, build, q, p) in zip(results, outcomes.headline(results, quick, paper)):
+        name = html.escape(cid)
+        if (v := verification(r)) is not None and not v["identity_checked"]:
+            name += " (correlation only, see below)"
+        cells = [name, verdicts.span(cid, "build", r.outcome, build)]
+        for scope, text in (("quick", q), ("paper", p)):
+            got = verdicts.ensemble(cols[scope].get(cid))
+            cells.append(html.escape(text) if got is None else verdicts.span(cid, scope, got, text))
+        rows.append(cells)
+    return rows
+
+
+def verification(result) -> dict | None:
+    """What the verification of the physics (``fn-tracks-p-over-Z``) checked on this build's files, None for
+    another claim: ``r_min`` (the smallest Pearson r over the tests), ``identity_checked`` (whether the
+    Love–Weber identity was checked at some snapshot; not on walled files) and ``walled`` (those tests)."""
+    if claims.get(result.claim_id).topic != "verification":
+        return None
+    d = result.details
+    return {"r_min": min(d["pearson_r"].values()), "identity_checked": "identity_snapshots" in d,
+            "walled": list(d.get("walled_tests", [])), "snapshots": d.get("identity_snapshots", 0)}
+
+
+def verification_note(results) -> Plain:
+    """The sentence of the status page on what the verification row's outcome rests on."""
+    r = next(r for r in results if claims.get(r.claim_id).topic == "verification")
+    v = verification(r)
+    r_floor = math.floor(v["r_min"] * 1e4) / 1e4
+    corr = (f"the mean normal force follows p′/Z in every test (Pearson r ≥ {r_floor:.4f}, the criterion "
+            f"{claims.CORRELATION_MIN:g})")
+    if v["identity_checked"]:
+        return Plain(f"{corr}, and the Love–Weber identity Σ f_n ℓ = 3p′V behind it holds at {v['snapshots']} "
+                     "snapshots")
+    return Plain(f"its {r.symbol} on this build says only that {corr}; the Love–Weber identity Σ f_n ℓ = 3p′V "
+                 f"behind it is not checked on the walled files ({', '.join(v['walled'])}), whose snapshots hold "
+                 "no ball–wall contacts: it is tested with the wall contacts in tests/physics/test_walls.py")
 
 
 def runs(ds: xr.Dataset) -> dict:
@@ -58,6 +113,13 @@ def runs(ds: xr.Dataset) -> dict:
             "boundary": json.loads(ds.attrs.get("config_boundary", "[]")),
             "lever_arm": json.loads(ds.attrs.get("config_lever_arm", "[]")),
             "lacking": [(t, v) for t, v in per_test.items() if len(v) < n]}
+
+
+def scale_sizes() -> dict:
+    """``n_particles_<scale>`` of every scale (:data:`liqdem.presets.SCALES`) as the book writes them: '4000',
+    '13 528' (a space between thousands from five digits on)."""
+    from ..presets import SCALES
+    return {f"n_particles_{k}": Plain(f"{n:,}".replace(",", " ") if n >= 10000 else str(n)) for k, n in SCALES.items()}
 
 
 def build_counts(results) -> dict:
