@@ -48,8 +48,22 @@ def test_the_model_form_summary_names_the_closest_row_and_the_best_on_each_obser
     assert repr(v["mf_best"]) == "walls / contact_radius" and repr(v["mf_best_distance"]) == "0.020"
     assert repr(v["mf_nl_rows"]) == "periodic / length (2 of 3)"
     assert repr(v["mf_resp_rows"]) == "periodic / length (7 of 9), walls / overlap (7 of 9)"
+    assert repr(v["mf_best_default"]) == "it is today's default" and repr(v["mf_rows_total_words"]) == "six"
+    assert repr(v["mf_within"]) == "No row comes within ±0.01 of the paper's void ratios"   # no e_mean_for_distance
     none = model_tables.model_form_values([])
     assert repr(none["mf_best"]) == "none yet" and repr(none["mf_nl_rows"]) == "none"
+    other = model_tables.model_form_values([_row("periodic", "length", 0.01)])
+    assert repr(other["mf_best_default"]) == "today's default is walls / contact_radius, not this row"
+    near = {**_row("walls", "length", 0.004), "e_mean_for_distance": {"UC1": 0.75, "UC2": 0.78, "UC3": 0.80}}
+    far = {**_row("walls", "overlap", 0.004), "e_mean_for_distance": {"UC1": 0.75, "UC2": 0.78, "UC3": 0.81}}
+    assert repr(model_tables.model_form_values([near, far])["mf_within"]) == (
+        "walls / length comes within ±0.01 of the paper's void ratios")
+
+
+def test_the_scatter_of_e_between_seeds_at_quick_scale_and_at_the_paper_s_size():
+    v = model_tables.e_scatter(xr.load_dataset(BEYOND / "robustness.nc"), paper_size_tables.default_ensemble(BEYOND))
+    assert (repr(v["e_sd_quick"]), repr(v["e_sd_paper"])) == ("0.005–0.007", "0.001–0.002")
+    assert repr(model_tables.e_scatter(xr.load_dataset(BEYOND / "robustness.nc"), None)["e_sd_paper"]) == "–"
 
 
 def test_the_committed_model_form_files_were_classified_by_the_earlier_rule():
@@ -119,6 +133,9 @@ def test_no_reading_of_the_committed_maps_is_eligible_at_its_best_phi0(screen):
     rows, closest = paper_size_tables.calibrated_phi0(screen)
     assert len(rows) == 2 * len(screen.maps) and paper_size_tables.eligible(closest) == []
     assert f"{min(closest.values()):.3f}" == "0.020"
+    assert repr(paper_size_tables.eligibility(closest)).startswith("no row prepared with the paper's μ_prep is eligible")
+    assert repr(paper_size_tables.eligibility({("a", "G"): 0.005})).endswith("are eligible: a (G)")
+    assert repr(paper_size_tables.screen_values(screen, [])["ps_screen_seeds"]) == "three"
     assert paper_size_tables.eligible({("a", "G"): 0.005, ("a", "I"): 0.02}) == [("a", "G")]
 
 
@@ -132,6 +149,16 @@ def test_stage_3_of_the_committed_files_keeps_the_default(screen):
         ("UC1-cyclic", "contact_radius / ri_rj, φ0 0.50"), ("UC3", "contact_radius / r_star, φ0 0.60"),
         ("UC1-cyclic", "contact_radius / r_star, φ0 0.60")]
     assert s3["pick_is_default"] and s3["only_eligible"] and s3["pick"][0]["phi0"] == 0.45
+    pv = paper_size_tables.pick_values(s3)
+    assert repr(pv["ps3_pick"]) == "contact_radius / ri_rj at φ0 0.45 (the default)"
+    assert repr(pv["ps3_why"]).startswith("neither of the two rows prepared with the paper's μ_prep is eligible")
+    assert "the default, whose μ_prep were calibrated to the paper's void ratios, is the only eligible row" in repr(pv["ps3_why"])
+    assert repr(paper_size_tables.pick_values({**s3, "pick": []})["ps3_pick"]) == "–"
     assert s3["rows"][3][4] == "DDD DDD ···" and s3["rows"][3][6] == "pruned"     # UC3 pruned at the paper's size
     assert s3["rows"][-1][0].startswith("the default: ") and s3["rows"][-1][6] == "17, 17, 17"
     assert paper_size_tables.fmt_n_l(-1) == "> 30" and paper_size_tables.fmt_n_l(12.0) == "12"
+
+
+def test_counts_are_words_up_to_ten():
+    from liqdem.studies import book_glue
+    assert [book_glue.number(n) for n in (0, 3, 10, 11)] == ["no", "three", "ten", "11"]

@@ -48,3 +48,9 @@ def test_the_collector_finds_every_mark_and_every_disagreement():
     # and a mark the check cannot read
     odd = '<span class="claim-verdict" data-claim="c1" data-scope="paper" data-verdict="yes">yes</span>'
     assert len(verdicts.disagreements({"d": odd})) == 1
+
+
+def test_a_verdict_in_words_is_a_mark_and_a_missing_one_plain_text():
+    m = verdicts.stated("UC1-cyclic-ninth-cycle", "paper", "partly")
+    assert repr(m) == "partly reproduced" and 'data-verdict="partly"' in m._repr_html_()
+    assert repr(verdicts.stated("x", "paper", None)) == "not decided yet"

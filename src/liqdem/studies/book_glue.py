@@ -10,3 +10,11 @@ def glue_all(values: dict, glue=None) -> None:
         from myst_nb import glue
     for name, value in values.items():
         glue(name, value, display=False)
+
+
+WORDS = ("no", "one", "two", "three", "four", "five", "six", "seven", "eight", "nine", "ten")
+
+
+def number(n: int) -> str:
+    """A count as the chapters write it in prose: 'three' up to ten, digits above."""
+    return WORDS[n] if 0 <= n < len(WORDS) else str(n)

@@ -20,6 +20,7 @@ from ..presets import MU_PREP
 from ..params import Material
 from . import study
 from .ensemble import sample_void_ratios
+from .book_glue import number
 from .figures import Plain
 
 
@@ -49,15 +50,49 @@ def model_form_values(study_rows: list[dict]) -> dict:
     """The model-form study's summary: ``mf_rows_done`` and ``mf_rows_complete`` (:func:`study.counts`) of
     ``mf_rows_total`` (boundaries × readings), ``mf_best`` and ``mf_best_distance`` (the :func:`study.closest`
     row and its distance, 'none yet' / '–' without one), ``mf_nl_rows`` and ``mf_resp_rows`` (the rows of
-    :func:`study.best_on_n_l` and :func:`study.best_on_responses`, 'name (k of n)' listings)."""
+    :func:`study.best_on_n_l` and :func:`study.best_on_responses`, 'name (k of n)' listings),
+    ``mf_rows_total_words`` ('six'), ``mf_best_default`` (whether the closest row is today's default, a
+    clause) and ``mf_within`` (the rows whose every sample lies within ±0.01 of the paper's e, a clause)."""
     done, complete = study.counts(study_rows)
     best = study.closest(study_rows)
     return {"mf_rows_done": done, "mf_rows_complete": complete,
             "mf_rows_total": len(study.BOUNDARIES) * len(study.STUDY_LEVER_ARMS),
+            "mf_rows_total_words": Plain(number(len(study.BOUNDARIES) * len(study.STUDY_LEVER_ARMS))),
             "mf_best": Plain("none yet" if best is None else study.name(best)),
             "mf_best_distance": Plain("–" if best is None else f"{best['distance']:.3f}"),
             "mf_nl_rows": _listing(study.best_on_n_l(study_rows), "n_l_within"),
-            "mf_resp_rows": _listing(study.best_on_responses(study_rows), "response_matches")}
+            "mf_resp_rows": _listing(study.best_on_responses(study_rows), "response_matches"),
+            "mf_best_default": Plain(_best_is_default(best)), "mf_within": Plain(_within(study_rows))}
+
+
+def _best_is_default(best: dict | None) -> str:
+    from .. import presets
+    default = f"{presets.DEFAULT_BOUNDARY} / {presets.ROLLING_LEVER_ARM}"
+    if best is None:
+        return f"today's default is {default}"
+    return "it is today's default" if study.name(best) == default else f"today's default is {default}, not this row"
+
+
+def _within(study_rows: list[dict]) -> str:
+    """'No row comes' or 'walls / length comes' (… within ±E_TOL of the paper's void ratios): the rows whose
+    every sample's seed-mean e (at the size its distance is measured) lies within the rule's tolerance."""
+    from .paper_size import E_TOL, PAPER_E
+    near = [study.name(r) for r in study_rows if r.get("e_mean_for_distance")
+            and all(abs(r["e_mean_for_distance"][s] - PAPER_E[s]) <= E_TOL for s in PAPER_E)]
+    return (("No row comes" if not near else ", ".join(near) + (" comes" if len(near) == 1 else " come"))
+            + f" within ±{E_TOL:g} of the paper's void ratios")
+
+
+def e_scatter(quick: xr.Dataset, paper: xr.Dataset | None) -> dict:
+    """The standard deviation of e before shear between the seeds (ddof 1), lowest–highest over the three
+    samples: ``e_sd_quick`` of the robustness campaign, ``e_sd_paper`` of the default's paper-size ensemble
+    ('–' without it), three decimals."""
+    def span(ds):
+        if ds is None:
+            return "–"
+        sd = [float(ds["void_ratio_before_shear"].sel(test_all=t).std(ddof=1)) for t in ("UC1", "UC2", "UC3")]
+        return f"{min(sd):.3f}–{max(sd):.3f}"
+    return {"e_sd_quick": Plain(span(quick)), "e_sd_paper": Plain(span(paper))}
 
 
 def classified_earlier(beyond) -> dict[str, str]:

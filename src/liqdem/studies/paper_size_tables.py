@@ -17,6 +17,7 @@ import numpy as np
 import xarray as xr
 
 from . import paper_size as ps
+from .book_glue import number as book_number
 from .figures import MONOTONIC, Plain
 
 MAX_CYCLES = 30
@@ -114,6 +115,38 @@ def eligible(closest: dict) -> list[tuple[str, str]]:
     return [k for k, v in closest.items() if v <= ps.E_TOL]
 
 
+def eligibility(closest: dict) -> Plain:
+    """The screen's verdict on eligibility (:func:`eligible`), as the chapter states it: the screened rows
+    are prepared with the paper's μ_prep, so none eligible leaves the default, calibrated, as it is."""
+    got = eligible(closest)
+    if not got:
+        return Plain("no row prepared with the paper's μ_prep is eligible, so by the rule's addendum the default "
+                     "stays the calibrated configuration")
+    return Plain("rows prepared with the paper's μ_prep are eligible: " + ", ".join(f"{a} ({d})" for a, d in got))
+
+
+def pick_values(s3: dict) -> dict:
+    """The rule's pick among the rows run at the paper's size (:func:`stage3`): ``ps3_pick`` (the row,
+    '(the default)' where it is) and ``ps3_why``, why it is picked: how many of the rows prepared with the
+    paper's μ_prep are eligible, and whether the default (calibrated μ_prep) is the one eligible row."""
+    pick = s3["pick"]
+    if not pick:
+        return {"ps3_pick": Plain("–"), "ps3_why": Plain("no row has run at the paper's size yet")}
+    first = pick[0]
+    others = [r for r in pick if not (s3["pick_is_default"] and r is first)]
+    n_ok = sum(r["eligible"] for r in others)
+    who = ("neither" if len(others) == 2 else "none") if n_ok == 0 else book_number(n_ok)
+    why = (f"{who} of the {book_number(len(others))} rows prepared with the "
+           f"paper's μ_prep {'are' if n_ok > 1 else 'is'} eligible (every sample's e within ±{ps.E_TOL:g} of the paper's between the walls)")
+    if s3["pick_is_default"] and first["eligible"]:
+        why += (f", and the default, whose μ_prep were calibrated to the paper's void ratios, is "
+                + ("the only eligible row" if s3["only_eligible"] else "eligible")
+                + f" (largest |Δe| {first['deviation']:.3f})")
+    return {"ps3_pick": Plain(f"{reading(first)} at φ0 {first['phi0']:.2f}"
+                              + (" (the default)" if s3["pick_is_default"] else "")),
+            "ps3_why": Plain(why)}
+
+
 def ranking(sc: Screen) -> dict[str, list[dict]]:
     """{definition: the candidates in the rule's order (:func:`paper_size.rank`)}; G carried to the paper's size."""
     return {d: ps.rank(sc.cands, d, offsets=sc.offsets_at if d == "G" and sc.curves else None) for d in ("G", "I")}
@@ -133,7 +166,8 @@ def rank_rows(ranked: list[dict], top: int = 5) -> list[list]:
 def screen_values(sc: Screen, ranked_g: list[dict]) -> dict:
     """What the screen says: ``ps_screen_rows`` (each screened row's N_L per seed), ``ps_screen_best`` (the
     smallest median N_L), ``ps_screen_ei`` (the range of UC1's seed-mean interior e inset 3 d50) and
-    ``ps_top2`` (the rule's first two rows, 'reading at φ0 …'); '–' / 'not run yet' without a screen."""
+    ``ps_top2`` (the rule's first two rows, 'reading at φ0 …') and ``ps_screen_seeds`` (the number of seeds of
+    a screened row, 'three'); '–' / 'not run yet' without a screen."""
     screened = [r for r in sc.cands if r["n_l"] is not None]
     gaps = [ps.median_n_l(r, MAX_CYCLES) for r in screened]
     e_i = [ps.e_in(r, "I")["UC1"] for r in screened]
@@ -141,7 +175,9 @@ def screen_values(sc: Screen, ranked_g: list[dict]) -> dict:
     return {"ps_screen_rows": Plain("; ".join(per_row) or "not run yet"),
             "ps_screen_best": Plain(f"{min(gaps):.0f}" if gaps else "–"),
             "ps_screen_ei": Plain(f"{min(e_i):.2f}–{max(e_i):.2f}" if e_i else "–"),
-            "ps_top2": Plain(" and ".join(f"{reading(x)} at φ0 {x['phi0']:.2f}" for x in ranked_g[:2]))}
+            "ps_top2": Plain(" and ".join(f"{reading(x)} at φ0 {x['phi0']:.2f}" for x in ranked_g[:2])),
+            "ps_screen_seeds": Plain(" / ".join(book_number(n) for n in sorted({len(r["n_l"]) for r in screened}))
+                                     or "–")}
 
 
 def _ran(r: dict, test: str) -> bool:

@@ -73,6 +73,21 @@ class Mark:
         return span(self.claim, self.scope, self.verdict, self.text)
 
 
+WORDS = {"reproduced": "reproduced", "partly": "partly reproduced", "not reproduced": "not reproduced"}
+
+
+def stated(claim: str, scope: str, outcome: str | None, missing: str = "not decided yet"):
+    """The verdict in words ('partly reproduced'), as a :class:`Mark`; ``missing`` (plain text) without one."""
+    return _Text(missing) if outcome is None else Mark(claim, scope, outcome, WORDS[outcome])
+
+
+class _Text(str):
+    """Plain text for ``glue`` (its repr is itself, without quotes)."""
+
+    def __repr__(self):
+        return str(self)
+
+
 class Marks:
     """Several :class:`Mark` in one glue, joined by ``sep`` (``empty`` when there are none)."""
 
