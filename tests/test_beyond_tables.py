@@ -199,3 +199,35 @@ def test_fig_7_gets_one_point_per_cycle_of_the_cyclic_test():
     assert np.all(m > 0.1) and np.all(m < 100)              # mN
     fig = ensemble_figures.mean_cov_figure(rob)
     assert fig.axes[0].get_xscale() == "log" and len(fig.axes[0].lines) == 3 * 5 + 5
+
+
+# --------------------------------------------------------------------------- issue 35: counts, evidence, marks
+
+def test_the_seeds_each_file_ran_are_counted_from_the_file():
+    size = xr.load_dataset(BEYOND / "size.nc")
+    c = {k: repr(v) for k, v in size_tables.seed_counts(size).items()}
+    assert (c["size_nseeds_ci"], c["size_nseeds_quick"], c["size_nseeds_paper"]) == ("five seeds", "five seeds", "one seed")
+    assert c["size_seedlist_paper"] == "1" and c["size_seedlist_ci"] == "1–5"
+    assert size_tables.seeds(3) == "three seeds"
+    t = {k: repr(v) for k, v in size_tables.paper_targets().items()}
+    assert t == {"paper_e_uc3": "0.792", "paper_e_gap_23": "0.009"}
+
+
+def test_the_verdict_at_the_paper_s_size_rests_on_the_size_check_and_the_ensemble():
+    size = xr.load_dataset(BEYOND / "size.nc")
+    paper = xr.load_dataset(BEYOND / "paper_size_default.nc")
+    got = repr(size_tables.paper_evidence(size, paper))
+    assert got == ("the size check's run at the paper's size (seed 1; UC3 Q) and the default's paper-size ensemble, "
+                   "three seeds (1–3; UC3 QQQ)")
+    assert repr(size_tables.paper_evidence(size, None)).endswith("the default's paper-size ensemble has not been run yet")
+
+
+def test_the_claims_of_the_robustness_table_carry_the_file_s_verdict():
+    rob = xr.load_dataset(BEYOND / "robustness.nc")
+    col = outcomes.column(rob)
+    rows = robustness_tables.marked_claim_rows(rob, col)
+    plain = robustness_tables.claim_rows(rob, col)
+    assert [r[1:] for r in rows] == [[str(x) for x in r[1:]] for r in plain]
+    first = rows[0][0]
+    assert first.startswith('<span class="claim-verdict" data-claim="UC3-static-liquefaction" data-scope="quick"')
+    assert first.endswith('data-verdict="reproduced">UC3-static-liquefaction</span>')

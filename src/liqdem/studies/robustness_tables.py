@@ -54,6 +54,20 @@ def claim_rows(rob: xr.Dataset, column: dict | None = None) -> list[list]:
             for cid, c in col.items()]
 
 
+def marked_claim_rows(rob: xr.Dataset, column: dict | None = None, scope: str = "quick") -> list[list]:
+    """:func:`claim_rows` as HTML (``html_table(..., escape=False)``), each claim's name a verdict mark of the
+    file's verdict (:func:`verdicts.ensemble`, scope ``scope``: ``quick`` for ``robustness.nc``)."""
+    import html
+    from . import verdicts
+    col = outcomes.column(rob) if column is None else column
+    rows = []
+    for cid, *rest in claim_rows(rob, col):
+        v = verdicts.ensemble(col[cid])
+        rows.append([html.escape(cid) if v is None else verdicts.span(cid, scope, v, cid)]
+                    + [html.escape(str(x)) for x in rest])
+    return rows
+
+
 def headline(rob: xr.Dataset) -> dict:
     """The chapter's summary: ``b_resp``, the response letters per seed of each monotonic test by today's
     classifier ('UC1 DDDDD, …'), and ``b_nl``, UC1-cyclic's N_L per seed ('15 / 12 / …', '–' where none)."""

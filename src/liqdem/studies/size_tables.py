@@ -14,7 +14,8 @@ import xarray as xr
 
 from ..claims.responses import LETTER, PAPER_RESPONSE, RESPONSES
 from .ensemble import OUTCOME_SYMBOL
-from .figures import Plain
+from .book_glue import number
+from .figures import Plain, seed_span
 from .study import PAPER_E, fmt_seeds
 
 
@@ -136,3 +137,45 @@ def wall_time_rows(size: xr.Dataset) -> list[list]:
     cw = size["cyclic_test_wall_s"].sel(scale="paper").values
     rows += [["UC1-cyclic", int(seeds[k]), "(UC1's sample)", f"{cw[k] / 60:.1f}"] for k in np.flatnonzero(np.isfinite(cw))]
     return rows
+
+
+def seeds(n: int) -> str:
+    """'five seeds', 'one seed'."""
+    return f"{number(n)} seed{'s' if n != 1 else ''}"
+
+
+def seed_counts(size: xr.Dataset) -> dict:
+    """The seeds each scale of the size check ran (a seed counts when any test ran in it):
+    ``size_nseeds_<scale>`` ('five seeds', 'one seed') and ``size_seedlist_<scale>`` ('1–5', '1')."""
+    out = {}
+    for sc in (str(x) for x in size["scale"].values):
+        ran = np.isfinite(size["void_ratio_before_shear"].sel(scale=sc).values).any(axis=0)
+        got = [int(x) for x, ok in zip(size["seed"].values, ran) if ok]
+        out[f"size_nseeds_{sc}"] = Plain(seeds(len(got)))
+        out[f"size_seedlist_{sc}"] = Plain(seed_span(got))
+    return out
+
+
+def paper_targets() -> dict:
+    """The paper's void ratios the chapter quotes: ``paper_e_uc3`` (the loose sample's) and ``paper_e_gap_23``
+    (loose − medium), three decimals."""
+    return {"paper_e_uc3": Plain(f"{PAPER_E['UC3']:.3f}"), "paper_e_gap_23": Plain(f"{PAPER_E['UC3'] - PAPER_E['UC2']:.3f}")}
+
+
+def paper_evidence(size: xr.Dataset, paper: xr.Dataset | None) -> Plain:
+    """What the size check's verdict at the paper's size rests on: the size check's own paper-scale seeds and
+    the default's paper-size ensemble ``paper`` (a compact ensemble file), with the loose sample's
+    response per seed in each."""
+    from . import outcomes
+    sc = seed_counts(size)
+    if "paper" in size["scale"].values:
+        many = "s" if repr(sc["size_nseeds_paper"]) != "one seed" else ""
+        own = (f"the size check's run{many} at the paper's size (seed{many} {sc['size_seedlist_paper']!r}; UC3 "
+               f"{letters(size, 'UC3', 'paper') or '–'})")
+    else:
+        own = "no paper-scale run in the size check"
+    if paper is None:
+        return Plain(own + "; the default's paper-size ensemble has not been run yet")
+    uc3 = "".join(LETTER.get(x, "–") for x in outcomes.responses(paper)["UC3"])
+    return Plain(f"{own} and the default's paper-size ensemble, {seeds(paper.sizes['seed'])} "
+                 f"({seed_span(paper['seed'].values)}; UC3 {uc3})")
