@@ -135,7 +135,9 @@ def test_no_reading_of_the_committed_maps_is_eligible_at_its_best_phi0(screen):
     assert f"{min(closest.values()):.3f}" == "0.020"
     assert repr(paper_size_tables.eligibility(closest)).startswith("no row prepared with the paper's μ_prep is eligible")
     assert repr(paper_size_tables.eligibility({("a", "G"): 0.005})).endswith("are eligible: a (G)")
-    assert repr(paper_size_tables.screen_values(screen, [])["ps_screen_seeds"]) == "three"
+    sv = paper_size_tables.screen_values(screen, [])
+    assert repr(sv["ps_screen_seeds"]) == "three" and repr(sv["ps_screen_seedlist"]) == "1–3"
+    assert sv["ps_max_cycles"] == 30 and repr(sv["ps_offset_seeds"]) == "1"
     assert paper_size_tables.eligible({("a", "G"): 0.005, ("a", "I"): 0.02}) == [("a", "G")]
 
 
@@ -143,7 +145,9 @@ def test_stage_3_of_the_committed_files_keeps_the_default(screen):
     ranked = paper_size_tables.ranking(screen)
     s3 = paper_size_tables.stage3(screen, ranked["G"], paper_size_tables.default_ensemble(BEYOND))
     assert (s3["uc3_letters"], s3["uc3_flows"], s3["premise_holds"]) == ("DQD", 0, True)
-    assert s3["moves"] == {"ps3_less_loose": 4, "ps3_same": 11, "ps3_looser": 0, "ps3_cases": 15}
+    assert {k: v for k, v in s3["moves"].items() if k != "ps3_seeds"} == {
+        "ps3_less_loose": 4, "ps3_same": 11, "ps3_looser": 0, "ps3_cases": 15}
+    assert repr(s3["moves"]["ps3_seeds"]) == "1–3"
     assert s3["denser"] and f"{min(s3['e_shift']):.3f}–{max(s3['e_shift']):.3f}" == "0.031–0.044"
     assert [(t, label) for t, label, _ in s3["pruned"]] == [
         ("UC1-cyclic", "contact_radius / ri_rj, φ0 0.50"), ("UC3", "contact_radius / r_star, φ0 0.60"),
@@ -162,3 +166,28 @@ def test_stage_3_of_the_committed_files_keeps_the_default(screen):
 def test_counts_are_words_up_to_ten():
     from liqdem.studies import book_glue
     assert [book_glue.number(n) for n in (0, 3, 10, 11)] == ["no", "three", "ten", "11"]
+
+
+def test_the_rolling_limit_s_numbers_and_the_defaults_the_text_quotes():
+    assert model_tables.sci(0.0512) == "5·10⁻²" and model_tables.sci(3.2e-4) == "3·10⁻⁴"
+    lever = {"length_over_R": 0.28, "lr_over_R": 1.26}
+    v = {k: repr(x) for k, x in model_tables.knob_values(lever).items()}
+    assert v == {"s_length": "0.2", "s_lo": "0.05", "s_hi": "5", "theta_radius_rstar": "5·10⁻²",
+                 "dt_fraction": "0.2", "wall_servo_gain": "0.5"}
+
+
+def test_the_time_step_check_found_neither_larger_factor_the_same(tmp_path):
+    v = {k: repr(x) for k, x in model_tables.dt_tried(BEYOND).items()}
+    assert v == {"dt_tried": "0.3 and 0.4", "dt_found": "found neither the same"}
+    # on dt_convergence.nc alone (no pooled UC3 seeds) 0.3 passes the three-seed rule
+    (tmp_path / "dt_convergence.nc").write_bytes((BEYOND / "dt_convergence.nc").read_bytes())
+    assert repr(model_tables.dt_tried(tmp_path)["dt_found"]) == "found 0.3 the same within the seed scatter"
+    assert repr(model_tables.dt_tried(tmp_path / "none")["dt_found"]) == "has not run yet"
+
+
+def test_the_seeds_the_sentences_name_come_from_the_rows_and_the_records():
+    cal = {("walls", "contact_radius"): {"row": {"seeds": [1, 2, 3]}}, ("walls", "length"): {"row": {"seeds": [4, 5]}}}
+    v = {k: repr(x) for k, x in model_tables.seed_values([{"seeds": [1, 2]}, {"seeds": [3]}], cal,
+                                                          [{"seeds": [1]}, {"seeds": [3]}]).items()}
+    assert v == {"mf_seeds": "1–3", "cal_nseeds": "three", "cal_seeds": "1–3", "len_seeds": "4–5",
+                 "calrows_seeds": "1 / 3"}

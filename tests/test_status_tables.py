@@ -89,7 +89,7 @@ def test_the_criteria_are_written_as_counts_percentages_and_tolerances(monkeypat
     monkeypatch.setattr(claims, "NOISE_FACTOR", 2.0)
     c = status_tables.criteria()
     assert (repr(c["LIQUEFIED_P"]), repr(c["IDENTITY_RTOL"]), repr(c["NOISE_FACTOR"])) == ("12.3 %", "3e-09", "2")
-    assert len(c) == 11
+    assert len(c) == 12 and repr(c["QSS_DROP"]) == "2 %"
 
 
 def test_the_registry_rows_and_the_details_of_each_result():

@@ -151,3 +151,73 @@ def calibrated_table(study_rows: list[dict]) -> tuple[list[list[str]], list[str]
     k = study.TABLE_HEADER.index("distance to the paper's e")
     return ([t[:k] + t[k + 1:k + 2] for t in study.table_rows(study_rows)],
             study.TABLE_HEADER[:k] + study.TABLE_HEADER[k + 1:k + 2])
+
+
+def sci(x: float) -> str:
+    """A number as the chapter writes a power of ten: 5·10⁻² (one significant digit)."""
+    m, e = f"{x:.0e}".split("e")
+    sup = str.maketrans("-0123456789", "⁻⁰¹²³⁴⁵⁶⁷⁸⁹")
+    return f"{m}·10{str(int(e)).translate(sup)}"
+
+
+def knob_values(lever: dict) -> dict:
+    """The numbers of the model chapter's text on the rolling limit and the time step: ``s_length``, the
+    factor s that gives the ``contact_radius`` reading the yield rotation of the ``length`` reading (their
+    lever arms' ratio at the start of shear, :func:`contact_radius_lever`), ``s_lo`` / ``s_hi`` (the range
+    the knob supports, :mod:`liqdem.knobs`), ``theta_radius_rstar`` (θ_y of ``radius`` with R*², pruned as
+    locked rolling, :func:`paper_size.yield_rotation`), ``dt_fraction`` and ``wall_servo_gain`` (the
+    defaults of :class:`~liqdem.params.Integration` and :class:`~liqdem.protocols.preparation.PreparationConfig`)."""
+    from .. import knobs
+    from ..params import Integration
+    from ..protocols.preparation import PreparationConfig
+    from .paper_size import yield_rotation
+    lo, hi = knobs.get("rolling_limit_scale").supported
+    return {"s_length": Plain(f"{lever['length_over_R'] / lever['lr_over_R']:.1f}"), "s_lo": Plain(f"{lo:g}"),
+            "s_hi": Plain(f"{hi:g}"), "theta_radius_rstar": Plain(sci(yield_rotation("radius", "r_star"))),
+            "dt_fraction": Plain(f"{Integration().dt_fraction:g}"),
+            "wall_servo_gain": Plain(f"{PreparationConfig().wall_servo_gain:g}")}
+
+
+def dt_tried(beyond) -> dict:
+    """What the time-step check of the performance chapter found for the factors other than the default's,
+    from the files of ``beyond``: a factor is the same as the default when :func:`dt_check.compare` finds it
+    safe on ``dt_convergence.nc`` and, where the pooled UC3 seeds are there (``size.nc``,
+    ``dt_convergence_size.nc``, ``dt_convergence_uc3.nc``), the fraction of seeds that flow does not move
+    beyond its tolerance (:func:`dt_check.count_shift`).  Returns ``dt_tried`` ('0.3 and 0.4') and
+    ``dt_found`` ('found neither the same', 'found 0.3 the same within the seed scatter', 'has not finished')."""
+    from . import dt_check
+    beyond = Path(beyond)
+    if not (beyond / "dt_convergence.nc").exists():
+        return {"dt_tried": Plain("other factors"), "dt_found": Plain("has not run yet")}
+    dt = xr.load_dataset(beyond / "dt_convergence.nc")
+    got = [c for c in dt_check.compare(dt_check.rows(dt)) if not np.isclose(c["dt_fraction"], dt_check.REFERENCE)]
+    pool = [beyond / f for f in ("size.nc", "dt_convergence_size.nc", "dt_convergence_uc3.nc")]
+    flows = {}
+    if all(f.exists() for f in pool):
+        pooled = dt_check.pooled_responses("UC3", [xr.load_dataset(f) for f in pool] + [dt])
+        flows = {r["dt_fraction"]: r["within"] for r in dt_check.count_shift(pooled, "flows")}
+    same = {c["dt_fraction"]: None if c["safe"] is None else bool(c["safe"] and flows.get(c["dt_fraction"], True) is not False)
+            for c in got}
+    tried = [f"{f:g}" for f in same]
+    names = (", ".join(tried[:-1]) + (" and " if len(tried) > 1 else "") + tried[-1]) if tried else "no other factor"
+    if None in same.values():
+        found = "has not finished"
+    elif not any(same.values()):
+        found = "found " + ("neither" if len(same) == 2 else "it not" if len(same) == 1 else "none") + " the same"
+    else:
+        found = "found " + " and ".join(f"{f:g}" for f, v in same.items() if v) + " the same within the seed scatter"
+    return {"dt_tried": Plain(names), "dt_found": Plain(found)}
+
+
+def seed_values(study_rows: list[dict], calibrations: dict, calibrated_rows: list[dict]) -> dict:
+    """The seeds the model chapter's sentences name: ``mf_seeds`` (the model-form rows'), ``cal_nseeds`` and
+    ``cal_seeds`` (the default row's calibration record), ``len_seeds`` (the ``length`` row's record) and
+    ``calrows_seeds`` (the calibrated rows' tests), '1–3' / 'three'."""
+    from .. import presets
+    from .book_glue import number
+    from .figures import seed_span
+    rec = calibrations[(presets.DEFAULT_BOUNDARY, presets.ROLLING_LEVER_ARM)]["row"]["seeds"]
+    return {"mf_seeds": Plain(seed_span([s for r in study_rows for s in r.get("seeds", [])])),
+            "cal_nseeds": Plain(number(len(rec))), "cal_seeds": Plain(seed_span(rec)),
+            "len_seeds": Plain(seed_span(calibrations[("walls", "length")]["row"]["seeds"])),
+            "calrows_seeds": Plain(seed_span([s for r in calibrated_rows for s in r.get("seeds", [])]))}

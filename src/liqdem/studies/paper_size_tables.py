@@ -18,10 +18,12 @@ import xarray as xr
 
 from . import paper_size as ps
 from .book_glue import number as book_number
-from .figures import MONOTONIC, Plain
+from .figures import MONOTONIC, Plain, seed_span
 
 MAX_CYCLES = 30
 """The screen's cycle limit of UC1-cyclic."""
+OFFSET_SEEDS = [1]
+"""The seeds whose quick − paper-size e carry the screen to the paper's size (``paper_size_phi0_paper`` ran these)."""
 MAPS = ("phi0", "radius_ri_rj", "contact_radius_r_star")
 """The response maps over φ0 of the readings the study compares (``paper_size_<name>.nc``)."""
 
@@ -52,8 +54,8 @@ def load(beyond) -> Screen:
     if not {"phi0", "phi0_paper"} <= set(runs):
         return Screen(runs, maps, cands)
     quick, paper = runs["phi0"], runs["phi0_paper"]
-    return Screen(runs, maps, cands, ps.offset_curves(quick, paper, seeds=[1]),
-                  ps.offset_curves(quick, paper, var="void_ratio_interior_3d50", seeds=[1]))
+    return Screen(runs, maps, cands, ps.offset_curves(quick, paper, seeds=OFFSET_SEEDS),
+                  ps.offset_curves(quick, paper, var="void_ratio_interior_3d50", seeds=OFFSET_SEEDS))
 
 
 def reading(r: dict) -> str:
@@ -167,7 +169,8 @@ def screen_values(sc: Screen, ranked_g: list[dict]) -> dict:
     """What the screen says: ``ps_screen_rows`` (each screened row's N_L per seed), ``ps_screen_best`` (the
     smallest median N_L), ``ps_screen_ei`` (the range of UC1's seed-mean interior e inset 3 d50) and
     ``ps_top2`` (the rule's first two rows, 'reading at φ0 …') and ``ps_screen_seeds`` (the number of seeds of
-    a screened row, 'three'); '–' / 'not run yet' without a screen."""
+    a screened row, 'three'), ``ps_screen_seedlist`` (their seeds, '1–3'), ``ps_max_cycles`` and
+    ``ps_offset_seeds`` (:data:`MAX_CYCLES`, :data:`OFFSET_SEEDS`); '–' / 'not run yet' without a screen."""
     screened = [r for r in sc.cands if r["n_l"] is not None]
     gaps = [ps.median_n_l(r, MAX_CYCLES) for r in screened]
     e_i = [ps.e_in(r, "I")["UC1"] for r in screened]
@@ -177,7 +180,9 @@ def screen_values(sc: Screen, ranked_g: list[dict]) -> dict:
             "ps_screen_ei": Plain(f"{min(e_i):.2f}–{max(e_i):.2f}" if e_i else "–"),
             "ps_top2": Plain(" and ".join(f"{reading(x)} at φ0 {x['phi0']:.2f}" for x in ranked_g[:2])),
             "ps_screen_seeds": Plain(" / ".join(book_number(n) for n in sorted({len(r["n_l"]) for r in screened}))
-                                     or "–")}
+                                     or "–"),
+            "ps_screen_seedlist": Plain(seed_span([x for r in screened for x in r["seeds"]])),
+            "ps_max_cycles": MAX_CYCLES, "ps_offset_seeds": Plain(seed_span(OFFSET_SEEDS))}
 
 
 def _ran(r: dict, test: str) -> bool:
@@ -212,7 +217,7 @@ def stage3(sc: Screen, ranked_g: list[dict], default: xr.Dataset | None) -> dict
     if none ran); ``e_shift`` (quick − paper-size seed-mean global e of every sample run at both sizes) and
     ``denser`` (whether every one is denser at the paper's size; None without any); ``moves``, the counts
     ``ps3_less_loose``, ``ps3_same``, ``ps3_looser`` of (sample, seed) responses at the paper's size against
-    quick (:func:`paper_size.size_change`) and their sum ``ps3_cases``; ``pick`` (the rows run at the
+    quick (:func:`paper_size.size_change`), their sum ``ps3_cases`` and the seeds run there, ``ps3_seeds``; ``pick`` (the rows run at the
     paper's size and the default's in the rule's order, G), ``pick_is_default`` and ``only_eligible``
     (whether the rule's pick is the default's row, and the one eligible row)."""
     at_paper = [r for k, ds in sc.runs.items() if k.startswith("stage3_") for r in ps.candidates(ds, scale="paper")]
@@ -237,7 +242,8 @@ def stage3(sc: Screen, ranked_g: list[dict], default: xr.Dataset | None) -> dict
     return {"rows": rows, "pruned": pruned, "uc3": uc3, "uc3_letters": ps.letters(uc3), "uc3_flows": uc3.count("flows"),
             "premise_holds": "flows" not in uc3 if uc3 else None, "e_shift": change["e_shift"],
             "denser": min(change["e_shift"]) > 0 if change["e_shift"] else None,
-            "moves": {**moves, "ps3_cases": sum(moves.values())}, "pick": pick,
+            "moves": {**moves, "ps3_cases": sum(moves.values()),
+                      "ps3_seeds": Plain(seed_span([x for r in at_paper for x in r["seeds"]]))}, "pick": pick,
             "pick_is_default": bool(pick and default_row is not None and ps.same_row(pick[0], default_row)),
             "only_eligible": bool(pick and pick[0]["eligible"] and sum(r["eligible"] for r in pick) == 1)}
 

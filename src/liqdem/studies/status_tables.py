@@ -131,13 +131,16 @@ def build_counts(results) -> dict:
 
 
 def criteria() -> dict:
-    """The constants of :mod:`liqdem.claims.criteria` as the chapter writes them: counts and factors plain
+    """The constants of :mod:`liqdem.claims.criteria` (and the smallest drop of a state, ``QSS_DROP`` of
+    :mod:`liqdem.claims.responses`) as the chapter writes them: counts and factors plain
     (%g), fractions in percent ('5 %'), relative tolerances in e-notation ('1e-08')."""
     out = {k: Plain(f"{getattr(claims, k):g}") for k in ("NOISE_FACTOR", "MIN_POINTS", "SMOOTH", "DA_RATIO",
                                                         "CORRELATION_MIN")}
     out.update({k: Plain(f"{100 * getattr(claims, k):g} %") for k in ("LIQUEFIED_P", "LIQUEFIED_Q", "NOT_LIQUEFIED_P",
                                                                       "FIRST_LOADING_RTOL")})
     out.update({k: Plain(f"{getattr(claims, k):.0e}") for k in ("IDENTITY_RTOL", "NORMAL_PART_RTOL")})
+    from ..claims.responses import QSS_DROP
+    out["QSS_DROP"] = Plain(f"{100 * QSS_DROP:g} %")
     return out
 
 
