@@ -81,12 +81,16 @@ def show(rows, header, missing: str | None = None, note: str | None = None, **va
             print(note.format(**values))
 
 
-def claims_table(results):
-    """The claims as an HTML table: outcome (symbol and word, coloured), claim, paper, ours."""
+def claims_table(results, scope=None):
+    """The claims as an HTML table: outcome (symbol and word, coloured), claim, paper, ours.  With ``scope``
+    (:data:`liqdem.studies.verdicts.SCOPES`) each outcome is also a verdict mark of that scope."""
+    from .verdicts import span
     rows = []
     for r in results:
         sym, col = OUTCOME_STYLE[r.outcome]
-        badge = f'<span style="color:{col};font-weight:bold;white-space:nowrap">{sym} {_html.escape(r.outcome)}</span>'
+        word = (f"{sym} {_html.escape(r.outcome)}" if scope is None
+                else span(r.claim_id, scope, r.outcome, f"{sym} {r.outcome}"))
+        badge = f'<span style="color:{col};font-weight:bold;white-space:nowrap">{word}</span>'
         rows.append([f"{badge}<br><code>{_html.escape(r.claim_id)}</code>", _html.escape(r.paper_statement),
                      _html.escape(r.our_result)])
     return html_table(rows, ["outcome and claim", "the paper", "our data"], escape=False, cls="liqdem-claims")
