@@ -1,5 +1,5 @@
 """The tables, numbers and figures of the chapter 'Beyond the paper' (liqdem.studies.robustness_tables,
-resistance_curve, size_tables, ensemble_figures, book_glue), on hand-made files and on the committed ones."""
+resistance_curve, size_tables, ensemble_figures, tables), on hand-made files and on the committed ones."""
 
 import json
 from pathlib import Path
@@ -10,8 +10,8 @@ import pytest
 import xarray as xr
 
 from liqdem.claims.responses import RESPONSES
-from liqdem.studies import (book_glue, ensemble_figures, outcomes, resistance_curve, robustness_tables,
-                             size_tables)
+from liqdem.studies import (ensemble_figures, outcomes, resistance_curve, robustness_tables,
+                             size_tables, tables)
 
 matplotlib.use("Agg")
 BEYOND = Path(__file__).resolve().parents[1] / "book" / "data" / "beyond"
@@ -72,7 +72,7 @@ def test_the_committed_robustness_file_gives_the_book_s_headline():
 
 def test_glue_all_hands_every_value_over_without_display():
     got = []
-    book_glue.glue_all({"a": 1, "b": "x"}, glue=lambda k, v, display: got.append((k, v, display)))
+    tables.glue_all({"a": 1, "b": "x"}, glue=lambda k, v, display: got.append((k, v, display)))
     assert got == [("a", 1, False), ("b", "x", False)]
 
 

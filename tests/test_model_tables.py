@@ -164,8 +164,8 @@ def test_stage_3_of_the_committed_files_keeps_the_default(screen):
 
 
 def test_counts_are_words_up_to_ten():
-    from liqdem.studies import book_glue
-    assert [book_glue.number(n) for n in (0, 3, 10, 11)] == ["no", "three", "ten", "11"]
+    from liqdem.studies import tables
+    assert [tables.number(n) for n in (0, 3, 10, 11)] == ["no", "three", "ten", "11"]
 
 
 def test_the_rolling_limit_s_numbers_and_the_defaults_the_text_quotes():

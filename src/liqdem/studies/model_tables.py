@@ -20,7 +20,7 @@ from ..presets import MU_PREP
 from ..params import Material
 from . import study
 from .ensemble import sample_void_ratios
-from .book_glue import number
+from .tables import number
 from .figures import Plain
 
 
@@ -214,7 +214,7 @@ def seed_values(study_rows: list[dict], calibrations: dict, calibrated_rows: lis
     ``cal_seeds`` (the default row's calibration record), ``len_seeds`` (the ``length`` row's record) and
     ``calrows_seeds`` (the calibrated rows' tests), '1–3' / 'three'."""
     from .. import presets
-    from .book_glue import number
+    from .tables import number
     from .figures import seed_span
     rec = calibrations[(presets.DEFAULT_BOUNDARY, presets.ROLLING_LEVER_ARM)]["row"]["seeds"]
     return {"mf_seeds": Plain(seed_span([s for r in study_rows for s in r.get("seeds", [])])),

@@ -17,7 +17,7 @@ import numpy as np
 import xarray as xr
 
 from . import paper_size as ps
-from .book_glue import number as book_number
+from .tables import number as book_number
 from .figures import MONOTONIC, Plain, seed_span
 
 MAX_CYCLES = 30

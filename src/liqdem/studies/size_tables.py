@@ -14,7 +14,7 @@ import xarray as xr
 
 from ..claims.responses import LETTER, PAPER_RESPONSE, RESPONSES
 from .ensemble import OUTCOME_SYMBOL
-from .book_glue import number
+from .tables import number
 from .figures import Plain, seed_span
 from .study import PAPER_E, fmt_seeds
 

@@ -27,11 +27,21 @@ class Plain:
         return hash(self.text)
 
 
-def glue_all(values: dict) -> None:
-    """Glue every ``{name: value}`` for the page's ``{glue:text}`` roles, without displaying it."""
-    from myst_nb import glue
+def glue_all(values: dict, glue=None) -> None:
+    """Glue every ``{name: value}`` for the page's ``{glue:text}`` roles, without displaying it; ``glue``
+    defaults to :func:`myst_nb.glue` (a stand-in for tests)."""
+    if glue is None:
+        from myst_nb import glue
     for name, value in values.items():
         glue(name, value, display=False)
+
+
+WORDS = ("no", "one", "two", "three", "four", "five", "six", "seven", "eight", "nine", "ten")
+
+
+def number(n: int) -> str:
+    """A count as the chapters write it in prose: 'three' up to ten, digits above."""
+    return WORDS[n] if 0 <= n < len(WORDS) else str(n)
 
 
 def say(templates: dict, case, **values) -> Plain:
