@@ -69,6 +69,7 @@ def test_book_values_apply_the_rule_to_the_files_of_a_folder(tmp_path):
     v = rolling_scale.book_values(tmp_path)
     assert v["case"] == "none" and v["values"]["rs_s_star"] == "none"     # every boundary of the map lies above 0.74
     assert v["values"]["rs_middle"] == "0.7400" and v["values"]["rs_band_seeds"] == "1 / 2 / 3"
+    assert v["values"]["rs_n_seeds"] == "three" and v["values"]["rs_n_s"] == "four"
     assert v["values"]["rs_n_cases"] == 48 and v["values"]["rs_s_min"] == "0.25"
     assert float(v["values"]["rs_gap"]) > 0 and v["n_l"][0.25].tolist() == [5, 7, 6]
     assert v["table"][0][0][6] == "5 7 6" and math.isfinite(v["mu_prep"][0.25]["UC1"])

@@ -142,7 +142,10 @@ def book_values(beyond) -> dict:
     inside = [r for r in out["rows"] if r["interior"].inside]
     weakest = min(inside, key=lambda r: r["s"]) if inside else None
     b, p = out["band"], out["pick"]
+    from .tables import number
     values = {"rs_n_cases": int(sum(r["interior"].n for r in out["rows"])),
+              "rs_n_seeds": number(int(m.sizes["seed"])), "rs_n_mu": number(int(m.sizes["mu_prep"])),
+              "rs_n_s": number(int(m.sizes["rolling_limit_scale"])),
               "rs_band_seeds": " / ".join(str(k) for k in b["UC3"]["seeds"]),
               "rs_band_uc2": f"{b['UC2']['e_interior']:.4f}", "rs_band_uc3": f"{b['UC3']['e_interior']:.4f}",
               "rs_middle": f"{p['middle']:.4f}", "rs_s_star": f"{p['s']:.3g}" if math.isfinite(p["s"]) else "none",
