@@ -1,0 +1,95 @@
+"""The sliding-fraction check (liqdem.studies.sliding_check): the cap criterion on hand-made contact
+tables, the YADE output reader on a hand-made file, the shared case's step schedule, and the law's cap
+as the measurement sees it on two spheres."""
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+from liqdem.studies import sliding_check as sc
+
+
+def test_cap_ratio_takes_vectors_or_magnitudes_and_drops_open_contacts():
+    fn = np.array([1.0, 2.0, 0.0, 4.0])
+    ft = np.array([[0.3, 0.4, 0.0], [0.0, 0.0, 0.64], [1.0, 0.0, 0.0], [0.0, 0.0, 0.0]])
+    r = sc.cap_ratio(fn, ft, 0.5)
+    np.testing.assert_allclose(r, [1.0, 0.64, 0.0])
+    np.testing.assert_allclose(sc.cap_ratio(fn, np.linalg.norm(ft, axis=1), np.full(4, 0.5)), r)
+
+
+def test_cap_fractions_by_tolerance_on_a_hand_made_table():
+    # ratios: just above the cap by rounding, one ulp below it, 1 - 5e-7, 1 - 5e-3, 0.97, 0.5
+    r = np.array([1.0 + 2.2e-16, 1.0 - 1.1e-16, 1.0 - 5e-7, 1.0 - 5e-3, 0.97, 0.5])
+    f = sc.cap_fractions(r)
+    assert list(f) == [repr(t) for t in sc.TOLERANCES]
+    assert f["0.0"] == pytest.approx(1 / 6)          # exactly at the cap misses the contact one ulp below it
+    assert f["1e-09"] == pytest.approx(2 / 6)
+    assert f["1e-06"] == pytest.approx(3 / 6)
+    assert f["0.001"] == pytest.approx(3 / 6)
+    assert f["0.01"] == pytest.approx(4 / 6)
+    assert f["0.05"] == pytest.approx(5 / 6)
+    assert math.isnan(sc.cap_fractions(np.array([]))["0.0"])
+
+
+def test_histogram_bins_sum_to_one_and_the_last_holds_the_cap():
+    r = np.array([0.05, 0.55, 0.955, 0.9995, 1.0, 1.0 + 1e-15])
+    h = sc.ratio_histogram(r)
+    assert len(h) == len(sc.HIST_EDGES) - 1
+    assert sum(h) == pytest.approx(1.0)
+    assert h[-1] == pytest.approx(2 / 6)
+    assert h[0] == pytest.approx(1 / 6) and h[5] == pytest.approx(1 / 6)
+
+
+def test_record_steps_and_shear_strain_follow_constant_volume():
+    case = sc.Case(dt=1e-7, erate=30.0, shear_strains=(0.015, 0.03))
+    assert case.record_steps() == [3333, 6667]      # γ = 1.5 ε_a, ε_a = ε̇·Δt·steps
+    e = 0.01                                          # log axial strain; laterals at constant volume
+    edges0 = np.array([1.0, 2.0, 3.0])
+    edges = edges0 * np.array([math.exp(e / 2), math.exp(e / 2), math.exp(-e)])
+    assert sc.shear_strain(edges, edges0) == pytest.approx(1.5 * e, rel=1e-12)
+
+
+def test_yade_side_has_no_rolling_and_names_its_arguments():
+    with pytest.raises(ValueError):
+        sc.yade_command(sc.Case(rolling="paper"), "x.npz")
+    cmd = sc.yade_command(sc.Case(), "x.npz")
+    assert cmd[:4] == ["yade", "-n", "-x", "-j1"] and cmd[4].endswith("bench/sliding_yade.py")
+    assert cmd[7:12] == ["0.32", "0.7", "1e-07", "35.0", "5000"] and len(cmd) == 13
+    assert sc.yade_command(sc.Case(drained=True), "x.npz")[13] == "drained:95000.0:1000.0:100.0"
+    assert cmd[12] == ",".join(str(k) for k in sc.Case().record_steps())
+
+
+def test_yade_records_from_a_hand_made_file(tmp_path):
+    f = tmp_path / "y.npz"
+    np.savez(f, meta=json.dumps({}), rec_steps=np.array([0, 10]),
+             cell=np.array([[1.0, 1.0, 1.0], [math.exp(0.005), math.exp(0.005), math.exp(-0.01)]]),
+             p=np.array([1e5, 9e4]), q=np.array([0.0, 2e4]), offset=np.array([0, 2, 5]),
+             fn=np.array([1.0, 2.0, 1.0, 1.0, 1.0]), fs=np.array([0.32, 0.1, 0.32, 0.32, 0.0]),
+             mu=np.full(5, 0.32), yade_sliding=np.array([1, 0, 1, 0, 0]), ratio_sliding_law=np.array([0.5, 1 / 3]))
+    from liqdem.studies import sliding_peer
+    r = sc.yade_records(sliding_peer.read_npz(f))
+    assert [x["n_contacts"] for x in r] == [2, 3]
+    assert r[1]["shear_strain"] == pytest.approx(0.015)
+    assert r[0]["fractions"]["1e-09"] == pytest.approx(0.5)
+    assert r[1]["fractions"]["1e-09"] == pytest.approx(2 / 3)
+    assert r[1]["kernel_flag_fraction"] == pytest.approx(1 / 3) and r[1]["yade_ratio_sliding"] == pytest.approx(1 / 3)
+
+
+def test_a_sliding_pair_sits_at_the_cap_to_rounding_and_a_tolerance_of_1e9_counts_it():
+    """Two spheres driven tangentially: the stored F_s is μF_n to a few ulp (so ε = 1e-9 counts it), and
+    the measurement's fractions agree with the kernel's flag."""
+    from liqdem.measure import contact_arrays
+    from liqdem.params import Integration, Material
+
+    from .helpers import R, two_spheres
+    mat = Material(rolling=None, friction=0.32)
+    sim = two_spheres(4e-3 * R, material=mat, integration=Integration(local_damping=0.0, dt=1e-8))
+    sim.v[0, 1] = 1.0                                # fast tangential motion: the trial force passes the cap
+    sim.run(20)
+    c = contact_arrays(sim, status=False)
+    r = sc.cap_ratio(c["fn"], c["ft"], mat.friction)
+    assert r.size == 1 and abs(r[0] - 1.0) < 1e-14
+    assert sc.cap_fractions(r)["1e-09"] == 1.0
+    assert sim.pair_table().sliding[0]
