@@ -93,3 +93,40 @@ def test_a_sliding_pair_sits_at_the_cap_to_rounding_and_a_tolerance_of_1e9_count
     assert r.size == 1 and abs(r[0] - 1.0) < 1e-14
     assert sc.cap_fractions(r)["1e-09"] == 1.0
     assert sim.pair_table().sliding[0]
+
+
+def test_the_cap_follows_a_falling_normal_force_and_below_it_the_shear_force_is_kept():
+    """The law of the book (PFC 4.0): a sliding contact whose F_n falls is scaled back to μF_n with the new F_n
+    in the same step; a contact below the cap keeps |F_s| when F_n falls (no rescaling with k_s)."""
+    from liqdem.params import Integration, Material
+
+    from .helpers import BOX, R, two_spheres
+    mat = Material(rolling=None, friction=0.32)
+    for v_t, at_cap in ((1.0, True), (1e-3, False)):
+        sim = two_spheres(4e-3 * R, material=mat, integration=Integration(local_damping=0.0, dt=1e-8))
+        sim.v[0, 1] = v_t
+        sim.run(20 if at_cap else 1)
+        t0 = sim.pair_table()
+        fs0, fn0 = np.linalg.norm(t0.shear_force[0]), t0.normal_force[0]
+        sim.v[:] = 0.0
+        sim.w[:] = 0.0
+        sim.s[1, 0] += 0.5e-3 * R / BOX              # open the contact a little: F_n falls by about a fifth
+        sim.run(1)
+        t = sim.pair_table()
+        fs, fn = np.linalg.norm(t.shear_force[0]), t.normal_force[0]
+        assert fn < 0.9 * fn0
+        if at_cap:
+            assert fs == pytest.approx(mat.friction * fn, rel=1e-12) and t.sliding[0]
+        else:
+            assert fs == pytest.approx(fs0, rel=1e-12) and fs < 0.5 * mat.friction * fn and not t.sliding[0]
+
+
+def test_markdown_rows_of_a_hand_made_result():
+    rec = sc.summary(np.array([1.0, 0.5, 1.0, 0.2]), fn=np.array([3.0, 1.0, 1.0, 1.0]), shear_strain=0.01, p=5e4,
+                     q=1e4, rolling_limit_fraction=0.25)
+    assert rec["strong_fraction"] == 1.0 and rec["weak_fraction"] == pytest.approx(1 / 3)
+    res = {"v": {"liqdem": [rec], "yade": None}}
+    assert sc.variant_rows(res, "v", strains=(0.01,)) == ["| v | 1.00 | 50.0 | 50.0 / 100.0 / 33.3 | – | – |"]
+    row = sc.chapter_rows([rec], "UC1")[0]
+    assert row.startswith("| UC1 | 1.0 | 50.0 | 50.0 |") and row.endswith("| 100.0 / 33.3 | 25.0 |")
+    assert row.count("|") == len(sc.TOLERANCES) + 6

@@ -50,7 +50,8 @@ OUT = REPO / "book" / "data" / "beyond" / "sliding_check.json"
 
 def history_snapshots(path, mu: float | None = None) -> list[dict]:
     """Per contact snapshot of a history file (``<test>.nc``): γ, p' (Pa), the record's stored
-    ``sliding_fraction`` (ε = 1e-3), the snapshot's kernel flag (status bit 0) and rolling-limit fractions,
+    ``sliding_fraction`` (ε = 1e-3), the snapshot's stored status bits (measure.limit_status, ε = 1e-3: bit 0
+    sliding, bit 1 rolling at its limit) as fractions,
     and :func:`summary` of |F_s|/(μF_n) with μ the test's friction (``mu`` or the file's config)."""
     import xarray as xr
     with xr.open_dataset(path) as ds:
@@ -68,7 +69,7 @@ def history_snapshots(path, mu: float | None = None) -> list[dict]:
         out.append(summary(cap_ratio(fn[s], ft[s], mu), fn=f, shear_strain=float(ds["shear_strain"].values[rec]),
                            p=float(ds["p"].values[rec]), q=float(ds["q"].values[rec]),
                            stored_sliding_fraction=float(ds["sliding_fraction"].values[rec]),
-                           kernel_flag_fraction=float(np.mean(st[s] & 1 != 0)) if st[s].size else math.nan,
+                           status_sliding_fraction=float(np.mean(st[s] & 1 != 0)) if st[s].size else math.nan,
                            rolling_limit_fraction=float(np.mean(st[s] & 2 != 0)) if st[s].size else math.nan))
     return out
 
@@ -298,6 +299,37 @@ TABLE_HEADER = ("| case | code | γ (%) | p' (kPa) | " + " | ".join(f"ε = {t:g}
                 + " | trial > cap (%) | strong (%) | weak (%) | mean ratio |\n|" + "---|" * (8 + len(TOLERANCES)))
 """Header of :func:`table_rows`: fractions (%) of contacts with |F_s| ≥ (1 − ε)·μF_n; the kernel's (YADE's
 isSliding) flag; at the cap (ε = 1e-9) among contacts with F_n above / below the mean; mean |F_s|/(μF_n)."""
+
+
+def variant_rows(result: dict, variant: str, strains=(0.01, 0.02, 0.10), tolerance: float = 1e-3) -> list[str]:
+    """Markdown rows comparing the codes on a :func:`run_all` variant at the records nearest ``strains``: γ (%),
+    p' (kPa) and the fraction at the cap by ``tolerance`` (%), all / strong / weak contacts, liqdem then YADE."""
+    rows = []
+    for target in strains:
+        cells, g = [], math.nan
+        for code in ("liqdem", "yade"):
+            recs = result[variant].get(code)
+            if not recs:
+                cells.append("– | –")
+                continue
+            r = min(recs, key=lambda x: abs(x["shear_strain"] - target))
+            g = r["shear_strain"] if code == "liqdem" else g
+            cells.append(f"{r['p'] / 1e3:.1f} | {100 * r['fractions'][repr(float(tolerance))]:.1f} / "
+                         f"{100 * r['strong_fraction']:.1f} / {100 * r['weak_fraction']:.1f}")
+        rows.append(f"| {variant} | {100 * g:.2f} | " + " | ".join(cells) + " |")
+    return rows
+
+
+def chapter_rows(records: list[dict], label: str) -> list[str]:
+    """Markdown rows of chapter records (:func:`history_snapshots` or :func:`sample_case`'s): label, γ (%), p'
+    (kPa), the fractions (%) by tolerance, strong / weak (%) at ε = 1e-9, rolling-limit fraction (%)."""
+    out = []
+    for r in records:
+        fr = " | ".join(f"{100 * r['fractions'][repr(float(t))]:.1f}" for t in TOLERANCES)
+        out.append(f"| {label} | {100 * r['shear_strain']:.1f} | {r['p'] / 1e3:.1f} | {fr} | "
+                   f"{100 * r['strong_fraction']:.1f} / {100 * r['weak_fraction']:.1f} | "
+                   f"{100 * r['rolling_limit_fraction']:.1f} |")
+    return out
 
 
 def provenance(argv) -> dict:
