@@ -51,9 +51,11 @@ def test_record_steps_and_shear_strain_follow_constant_volume():
     assert sc.shear_strain(edges, edges0) == pytest.approx(1.5 * e, rel=1e-12)
 
 
-def test_yade_side_has_no_rolling_and_names_its_arguments():
+def test_yade_command_names_its_arguments_and_the_readings_it_has(monkeypatch):
+    monkeypatch.setitem(sc.ROLLING, "length", lambda: sc._rolling(lever_arm="length", length=12e-6))
     with pytest.raises(ValueError):
-        sc.yade_command(sc.Case(rolling="paper"), "x.npz")
+        sc.yade_command(sc.Case(rolling="length"), "x.npz")
+    assert sc.yade_command(sc.Case(rolling="paper"), "x.npz")[13] == "rolling:2.0:12.0:contact_radius:10"
     cmd = sc.yade_command(sc.Case(), "x.npz")
     assert cmd[:4] == ["yade", "-n", "-x", "-j1"] and cmd[4].endswith("bench/sliding_yade.py")
     assert cmd[7:12] == ["0.32", "0.7", "1e-07", "35.0", "5000"] and len(cmd) == 13
@@ -67,7 +69,8 @@ def test_yade_records_from_a_hand_made_file(tmp_path):
              cell=np.array([[1.0, 1.0, 1.0], [math.exp(0.005), math.exp(0.005), math.exp(-0.01)]]),
              p=np.array([1e5, 9e4]), q=np.array([0.0, 2e4]), offset=np.array([0, 2, 5]),
              fn=np.array([1.0, 2.0, 1.0, 1.0, 1.0]), fs=np.array([0.32, 0.1, 0.32, 0.32, 0.0]),
-             mu=np.full(5, 0.32), yade_sliding=np.array([1, 0, 1, 0, 0]), ratio_sliding_law=np.array([0.5, 1 / 3]))
+             mu=np.full(5, 0.32), yade_sliding=np.array([1, 0, 1, 0, 0]), ratio_sliding_law=np.array([0.5, 1 / 3]),
+             rolling_ratio=np.array([0.0, 0.0, 1.0, 0.5, 0.9995]))
     from liqdem.studies import sliding_peer
     r = sc.yade_records(sliding_peer.read_npz(f))
     assert [x["n_contacts"] for x in r] == [2, 3]
@@ -75,6 +78,7 @@ def test_yade_records_from_a_hand_made_file(tmp_path):
     assert r[0]["fractions"]["1e-09"] == pytest.approx(0.5)
     assert r[1]["fractions"]["1e-09"] == pytest.approx(2 / 3)
     assert r[1]["kernel_flag_fraction"] == pytest.approx(1 / 3) and r[1]["yade_ratio_sliding"] == pytest.approx(1 / 3)
+    assert r[0]["rolling_limit_fraction"] == 0.0 and r[1]["rolling_limit_fraction"] == pytest.approx(2 / 3)
 
 
 def test_a_sliding_pair_sits_at_the_cap_to_rounding_and_a_tolerance_of_1e9_counts_it():

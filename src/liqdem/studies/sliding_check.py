@@ -95,7 +95,8 @@ class Case:
     axial strain rate ``erate`` (s-1), ``relax_steps`` at a fixed cell, records at ``shear_strains`` (γ),
     ``rolling`` None (free rolling, YADE's Mindlin law) or a key of :data:`ROLLING` (liqdem only);
     ``drained``: the lateral axes servo-controlled to ``lateral_stress`` (Pa) by liqdem's stress law
-    (gain ``servo_gain`` and cap ``servo_max_rate``, s-1) instead of constant volume."""
+    (gain ``servo_gain`` and cap ``servo_max_rate``, s-1) instead of constant volume; ``rolling_every``: steps
+    between YADE's updates of the rolling springs from the overlaps (liqdem updates them every step)."""
 
     mu: float = 0.32
     damping: float = 0.7
@@ -108,6 +109,7 @@ class Case:
     lateral_stress: float = 95e3
     servo_gain: float = 1000.0
     servo_max_rate: float = 100.0
+    rolling_every: int = 10
 
     def record_steps(self) -> list[int]:
         """Cumulative shear steps of the records: ε_a = γ/1.5 (γ's value at constant volume), ε_a = erate·dt·steps."""
@@ -204,13 +206,18 @@ def sample_case(path, rolling: bool = True, shear_strains=(0.01, 0.02, 0.04), p_
 
 
 def yade_command(case: Case, out, pack=PACK) -> list[str]:
-    """The command line that runs ``case`` in YADE (one thread) and writes ``out`` (.npz); YADE's Mindlin law
-    has no rolling spring of ours, so ``case.rolling`` must be None."""
-    if case.rolling is not None:
-        raise ValueError("the YADE side has no rolling resistance (Law2_ScGeom_MindlinPhys_Mindlin without moments)")
+    """The command line that runs ``case`` in YADE (one thread) and writes ``out`` (.npz).  A rolling spring
+    is set on YADE's Mindlin moment law (``includeMoment``) from the overlaps every ``case.rolling_every`` steps:
+    only the readings L_r = μ_r·a and μ_r·R* with k_r = J_n·k_s·R_iR_j are available there (ValueError else)."""
     drained = (case.lateral_stress, case.servo_gain, case.servo_max_rate) if case.drained else None
+    rolling = None
+    if case.rolling is not None:
+        rr = ROLLING[case.rolling]()
+        if rr.lever_arm not in ("contact_radius", "radius") or rr.radius != "ri_rj" or rr.limit_scale != 1.0:
+            raise ValueError(f"rolling {case.rolling!r}: YADE's side has L_r = mu_r*a or mu_r*R* and R_r^2 = R_i*R_j only")
+        rolling = (rr.stiffness_coefficient, rr.coefficient, rr.lever_arm, case.rolling_every)
     return sliding_peer.yade_command(out, case.mu, case.damping, case.dt, case.erate, case.relax_steps,
-                                     case.record_steps(), drained, pack)
+                                     case.record_steps(), drained, rolling, pack)
 
 
 def yade_case(case: Case = Case(), pack=PACK) -> list[dict] | None:
@@ -250,19 +257,19 @@ VARIANTS = {
 100 kPa: ε̇ = 35 s-1); ``damping_0.2`` (YADE's usual damping); ``slow_rate`` ten times slower (I ≈ 1e-4);
 ``mu_0.5`` a friction common in DEM studies of sphere packings; ``drained`` (and at μ = 0.5) with the lateral
 stresses held at 95 kPa (about p' after the relaxation); ``rolling_*`` with the rolling springs of
-:data:`ROLLING` (liqdem only)."""
+:data:`ROLLING` (in YADE set on its Mindlin moment law from the overlaps every 10 steps)."""
 
 
 def run_all(variants=None, yade: bool = True, progress=print) -> dict:
     """{variant: {"case": Case as dict, "liqdem": records, "yade": records or None}} for ``variants``
-    (names of :data:`VARIANTS`, default all); YADE runs each variant without rolling resistance."""
+    (names of :data:`VARIANTS`, default all; ``yade``: run YADE's side too)."""
     out = {}
     for name in variants or VARIANTS:
         case = VARIANTS[name]
         t0 = time.time()
         row = {"case": asdict(case), "liqdem": liqdem_case(case)}
         progress(f"{name}: liqdem {time.time() - t0:.0f} s")
-        if yade and case.rolling is None:
+        if yade:
             t0 = time.time()
             row["yade"] = yade_case(case)
             progress(f"{name}: yade {time.time() - t0:.0f} s")

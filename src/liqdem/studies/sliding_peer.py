@@ -27,15 +27,19 @@ def yade_version() -> str | None:
 
 
 def yade_command(out, mu: float, damping: float, dt: float, erate: float, relax_steps: int, record_steps,
-                 drained=None, pack=PACK) -> list[str]:
+                 drained=None, rolling=None, pack=PACK) -> list[str]:
     """The command line of ``bench/sliding_yade.py`` (one thread) writing ``out`` (.npz): friction ``mu``,
     local damping ``damping``, step ``dt`` (s), axial rate ``erate`` (s-1), ``relax_steps`` at a fixed cell,
     records at the cumulative shear steps ``record_steps``; ``drained`` None (constant volume) or
-    (lateral stress Pa, servo gain s-1, rate cap s-1)."""
+    (lateral stress Pa, servo gain s-1, rate cap s-1); ``rolling`` None (no moment) or (J_n, μ_r, lever
+    reading "contact_radius" or "radius", steps between the updates of the springs)."""
     cmd = ["yade", "-n", "-x", "-j1", str(YADE_SCRIPT), str(pack), str(out), repr(float(mu)), repr(float(damping)),
            repr(float(dt)), repr(float(erate)), str(int(relax_steps)), ",".join(str(int(k)) for k in record_steps)]
     if drained is not None:
         cmd.append("drained:" + ":".join(repr(float(v)) for v in drained))
+    if rolling is not None:
+        jn, mur, lever, every = rolling
+        cmd.append(f"rolling:{float(jn)!r}:{float(mur)!r}:{lever}:{int(every)}")
     return cmd
 
 

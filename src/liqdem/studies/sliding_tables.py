@@ -71,7 +71,8 @@ def shear_strain(edges, edges0) -> float:
 
 def yade_records(d: dict) -> list[dict]:
     """One :func:`summary` per record of a ``bench/sliding_yade.py`` output (``sliding_peer.read_npz``),
-    with γ, p', q and YADE's own isSliding fraction (its trial force above the cap, as the liqdem kernel flag)."""
+    with γ, p', q, YADE's own isSliding fraction (its trial force above the cap, as the liqdem kernel flag) and
+    the fraction with |M| ≥ (1 − 1e-3)·maxBendPl·F_n (the rolling limit, as liqdem's measurement)."""
     cells, off = d["cell"], d["offset"]
     out = []
     for k, steps in enumerate(d["rec_steps"]):
@@ -79,5 +80,7 @@ def yade_records(d: dict) -> list[dict]:
         out.append(summary(cap_ratio(d["fn"][s], d["fs"][s], d["mu"][s]), fn=d["fn"][s], shear_steps=int(steps),
                            shear_strain=shear_strain(cells[k], cells[0]), p=float(d["p"][k]), q=float(d["q"][k]),
                            kernel_flag_fraction=float(np.mean(d["yade_sliding"][s])) if s.stop > s.start else math.nan,
-                           yade_ratio_sliding=float(d["ratio_sliding_law"][k])))
+                           yade_ratio_sliding=float(d["ratio_sliding_law"][k]),
+                           rolling_limit_fraction=float(np.mean(d["rolling_ratio"][s] >= 1.0 - 1e-3))
+                           if "rolling_ratio" in d and s.stop > s.start else math.nan))
     return out
