@@ -134,3 +134,38 @@ def test_markdown_rows_of_a_hand_made_result():
     row = sc.chapter_rows([rec], "UC1")[0]
     assert row.startswith("| UC1 | 1.0 | 50.0 | 50.0 |") and row.endswith("| 100.0 / 33.3 | 25.0 |")
     assert row.count("|") == len(sc.TOLERANCES) + 6
+
+
+def _rolling_at_cap_while_the_overlap_grows():
+    """Two spheres approaching (δ grows by about 1 % a step) with one spinning, μ_r = 0.12 (L_r = μ_r·a): after
+    20 steps the rolling spring is at its cap.  Returns (sim, material, pair table, contact arrays)."""
+    from liqdem.measure import contact_arrays
+    from liqdem.params import Integration, Material, RollingResistance
+
+    from .helpers import R, two_spheres
+    mat = Material(rolling=RollingResistance(coefficient=0.12), friction=0.32)
+    sim = two_spheres(4e-3 * R, material=mat, integration=Integration(local_damping=0.0, dt=1e-8))
+    sim.v[0, 0] = 0.34                               # m/s towards the other sphere: v·Δt ≈ 1 % of δ
+    sim.w[0, 2] = 100.0                              # rad/s: the rolling spring reaches its cap in a few steps
+    sim.run(20)
+    return sim, mat, sim.pair_table(), contact_arrays(sim)
+
+
+def test_the_stored_rolling_moment_is_at_the_cap_of_the_last_force_evaluation():
+    """The kernel capped M_r at μ_r·a(δ)·F_n with the δ of its own evaluation (recovered from F_n by Hertz)."""
+    from .helpers import R
+    sim, mat, t, c = _rolling_at_cap_while_the_overlap_grows()
+    assert t.rolling_at_limit[0]
+    fn, mr = c["fn"][0], np.linalg.norm(c["mr"][0])
+    delta = (3.0 * fn / (4.0 * mat.effective_modulus * math.sqrt(R / 2))) ** (2.0 / 3.0)
+    assert mr == pytest.approx(0.12 * math.sqrt(R / 2 * delta) * fn, rel=1e-12)
+
+
+@pytest.mark.xfail(strict=True, reason="measure.limit_status (src/liqdem/measure.py:118) takes the overlap of the "
+                   "rolling lever from the branch at the positions after the last particle update, while F_n and M_r "
+                   "are those of the last force evaluation: a capped spring reads 0.9975 of its limit here and is "
+                   "not counted (rolling_yield_fraction low where δ changes fast, i.e. at low p'); the sliding "
+                   "criterion does not use the branch and is not affected")
+def test_the_measured_rolling_limit_agrees_with_the_kernel_when_the_overlap_changes():
+    sim, mat, t, c = _rolling_at_cap_while_the_overlap_grows()
+    assert bool(c["status"][0] & 2) == bool(t.rolling_at_limit[0])

@@ -130,6 +130,24 @@ def read_pack(path=PACK):
     return a[:, :3], a[:, 3], np.array(cell)
 
 
+def rolling_limit_check(sim, c) -> dict:
+    """The rolling-limit fraction three ways for the contacts ``c`` (measure.contact_arrays) of ``sim`` (1):
+    the kernel's flag (status bit 1: the trial moment of the last step above its cap), and |M_r| ≥ (1 − 1e-3)·L_r·F_n
+    with the lever's overlap δ taken from F_n by Hertz (δ of the last force evaluation, as the kernel's cap) —
+    against measure.limit_status, which takes δ from the current branch (``rolling_limit_fraction``)."""
+    from ..kernels.contact_law import law_coefficients, rolling_lever
+    cp = sim.contact_params
+    if cp.jn <= 0.0 or c["fn"].size == 0:
+        return dict(rolling_kernel_flag_fraction=0.0, rolling_limit_fraction_fn_overlap=0.0)
+    ri, rj, fn = sim.radius[c["i"]], sim.radius[c["j"]], c["fn"]
+    rstar = ri * rj / (ri + rj)
+    delta = (3.0 * fn / (4.0 * sim.material.effective_modulus * np.sqrt(rstar))) ** (2.0 / 3.0)
+    lever = rolling_lever(*law_coefficients(cp)[6:], np.sqrt(rstar * delta), rstar, delta)
+    at = np.linalg.norm(c["mr"], axis=1) >= (1.0 - 1e-3) * lever * fn
+    return dict(rolling_kernel_flag_fraction=float(np.mean((sim.scratch.pst[c["pair"]] & 2) != 0)),
+                rolling_limit_fraction_fn_overlap=float(np.mean(at)))
+
+
 def liqdem_case(case: Case = Case(), pack=PACK) -> list[dict]:
     """Run the shared case in liqdem; one :func:`summary` per record (γ = 0 first) with p', q (Pa), the
     kernel's flag fraction (trial force above the cap this step) and the measured ``sliding_fraction``."""
@@ -162,7 +180,7 @@ def liqdem_case(case: Case = Case(), pack=PACK) -> list[dict]:
                            kernel_flag_fraction=float(np.mean(flags)) if flags.size else math.nan,
                            measured_sliding_fraction=m.sliding_fraction,
                            rolling_limit_fraction=m.rolling_yield_fraction,
-                           coordination_number=m.coordination_number))
+                           coordination_number=m.coordination_number, **rolling_limit_check(sim, c)))
     return out
 
 
@@ -197,7 +215,8 @@ def sample_case(path, rolling: bool = True, shear_strains=(0.01, 0.02, 0.04), p_
         c = contact_arrays(sim, status=False)
         records.append(summary(cap_ratio(c["fn"], c["ft"], sim.material.friction), fn=c["fn"],
                                shear_strain=m.shear_strain, p=m.p, q=m.q, measured_sliding_fraction=m.sliding_fraction,
-                               rolling_limit_fraction=m.rolling_yield_fraction, liquefied=liquefied))
+                               rolling_limit_fraction=m.rolling_yield_fraction, liquefied=liquefied,
+                               **rolling_limit_check(sim, c)))
         if liquefied:
             break
     return dict(sample=str(Path(path).name), rolling=bool(rolling), boundary="walls" if sim.walls.active else "periodic",
