@@ -184,7 +184,7 @@ def liqdem_case(case: Case = Case(), pack=PACK) -> list[dict]:
     return out
 
 
-def sample_case(path, rolling: bool = True, shear_strains=(0.01, 0.02, 0.04), p_liquefied: float = 1e3) -> dict:
+def sample_case(path, rolling: bool = True, shear_strains=(0.01, 0.02, 0.05, 0.08), p_liquefied: float = 1e3) -> dict:
     """The chapter's own case with and without its rolling spring: a prepared sample file (``<test>.sample.nc``)
     sheared undrained as the monotonic test is (constant volume, axial rate at I = 1e-3, MonotonicConfig's
     defaults), with Table 1's rolling resistance (``rolling``) or none.  Returns the sample's provenance and
