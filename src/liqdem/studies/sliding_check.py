@@ -17,8 +17,8 @@ trial force of the step above the cap, |F_s^trial| > μF_n, the criterion YADE's
   constant-volume (or drained) triaxial compression, recorded at the same step counts in both codes.
 
 ``python -m liqdem.studies.sliding_check [--out FILE] [--histories DIR] [--samples DIR]`` runs it all
-(one core: about 10 minutes with YADE installed) and writes ``book/data/beyond/sliding_check.json``.  Units: forces N, stresses Pa,
-strains 1 (γ = ε_a − ε_r from the log strains of the cell edges), steps s, rates s-1.
+(one core: about 20 minutes with YADE installed, most of it YADE) and writes
+``book/data/beyond/sliding_check.json``.  Units: forces N, stresses Pa, strains 1 (γ = ε_a − ε_r from the log strains of the cell edges), steps s, rates s-1.
 """
 
 from __future__ import annotations
