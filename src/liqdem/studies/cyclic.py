@@ -96,3 +96,34 @@ def reversal_rows(cyc) -> list[list]:
     cn, rec = claims.reversal_records(cyc, +1)
     return [[int(c), f"{cyc['q'].values[r] / 1e3:.1f}", f"{cyc['p'].values[r] / 1e3:.1f}",
              f"{1e3 * cyc['fn_mean'].values[r]:.3f}", f"{cyc['fn_cov'].values[r]:.3f}"] for c, r in zip(cn, rec)]
+
+
+NARROW_DA = 2.0
+"""A loop counts as narrow while its double-amplitude strain is at most this many times the first cycle's."""
+
+
+def loop_panels(cyc) -> list[tuple[str, list[int]]]:
+    """The panels of the q–ε_a loops, each (title, its cycles), widest first: every cycle; the cycles before
+    initial liquefaction; of those, the narrow ones (from cycle 1 up to the last cycle whose DA is at most
+    :data:`NARROW_DA` times cycle 1's). A panel with the same cycles as the one before it, or with none, is
+    left out, so that each panel zooms in on what the wider one squeezes into a vertical band."""
+    n = [int(k) for k in cyc["cycle_number"].values]
+    da = dict(zip(n, cyc["double_amplitude_strain"].values))
+    nl = int(cyc.attrs.get("initial_liquefaction_cycle", -1))
+    before = [k for k in n if nl <= 0 or k < nl]
+    narrow = []
+    for k in before:
+        if da[k] > NARROW_DA * da[before[0]]:
+            break
+        narrow.append(k)
+    span = (lambda ks: f"cycle {ks[0]}" if len(ks) == 1 else f"cycles {ks[0]}–{ks[-1]}")
+    panels = [("all cycles", n)]
+    if before:
+        panels.append((f"before initial liquefaction: {span(before)}", before))
+    if narrow:
+        panels.append((f"narrow loops: {span(narrow)}", narrow))
+    out = []
+    for title, ks in panels:
+        if ks and (not out or ks != out[-1][1]):
+            out.append((title, ks))
+    return out

@@ -62,7 +62,7 @@ def paper_size_curves(paper, half=None):
 def calibration(rec, boundary: str, lever_arm: str):
     """The calibration of μ_prep of one model-form row (``rec``, an entry of
     :data:`liqdem.presets.CALIBRATIONS`, or None): the seed mean ± sd of the global e at 100 kPa at each
-    μ_prep evaluated, with the paper's three void ratios dotted."""
+    μ_prep evaluated, with the paper's three void ratios dotted, each line labelled with its sample."""
     import matplotlib.pyplot as plt
     from ..presets import TARGET_VOID_RATIO
     from .figures import FIGSIZE, PAPER_STYLE
@@ -74,8 +74,11 @@ def calibration(rec, boundary: str, lever_arm: str):
         ax.errorbar(mu, e, yerr=sd, fmt="o-", color=COLORS["UC1"], capsize=3,
                     label=f"seed mean ± sd (seeds {seed_span(rec['row']['seeds'])}, {rec['row']['scale']})")
         for s in MONOTONIC:
-            ax.axhline(TARGET_VOID_RATIO[s], label=f"{s}: the paper's e" if s == "UC1" else None, **PAPER_STYLE)
+            e_s = TARGET_VOID_RATIO[s]
+            ax.axhline(e_s, **PAPER_STYLE)
+            ax.annotate(f"{s}: the paper's e = {e_s:.3f}", (0.99, e_s), xycoords=("axes fraction", "data"), ha="right",
+                        xytext=(0, 2), textcoords="offset points", va="bottom", fontsize=9, color="0.25")
     ax.set(xlabel="μ_prep, friction of the compression to 20 kPa (–)", ylabel="void ratio e at 100 kPa (–)",
            title=f"{boundary}, {lever_arm}: global e against μ_prep")
-    ax.legend(loc="lower right")
+    ax.legend(loc="upper left")
     return fig

@@ -1,9 +1,9 @@
-"""The book's figures: colours and line styles per test, the label check, and the paper's figures
-drawn from the history files of one data directory.
+"""The book's figures: colours and line styles per test and the paper's figures drawn from the history
+files of one data directory (the style and the label check are in :mod:`.figure_style`).
 
 Nothing here holds a number from the paper other than what :mod:`liqdem.presets` states.  The tables
-and the glued words are in :mod:`.tables`, the reading of the data in :mod:`.sources`; their names
-are re-exported here, so that a chapter reaches them as ``figures.<name>`` too.
+and the glued words are in :mod:`.tables`, the reading of the data in :mod:`.sources`; their names and
+those of :mod:`.figure_style` are re-exported here, so that a chapter reaches them as ``figures.<name>``.
 """
 
 from __future__ import annotations
@@ -15,6 +15,7 @@ import xarray as xr
 
 from .. import claims
 from ..protocols.history import snapshot  # noqa: F401 (the chapters read snapshots through figures)
+from .figure_style import FIGSIZE, check_labels, style  # noqa: F401 (re-exported)
 from .sources import (MONOTONIC, TESTS, data_dir, load_histories, load_samples,  # noqa: F401 (re-exported)
                       preparation_stages, repo_root, require_data)
 from .tables import (OUTCOME_STYLE, Plain, claims_table, fmt_value, html_table,  # noqa: F401 (re-exported)
@@ -27,81 +28,27 @@ LINESTYLES = {"UC1": "-", "UC2": "--", "UC3": "-.", "UC1-cyclic": ":"}
 LABELS = {"UC1": "UC1 (dense)", "UC2": "UC2 (medium)", "UC3": "UC3 (loose)", "UC1-cyclic": "UC1-cyclic"}
 PAPER_STYLE = {"color": "0.35", "ls": (0, (1, 2)), "lw": 1.2}
 """How a value the paper states is drawn on our figures (a thin dotted grey line)."""
-FIGSIZE = (7, 4)
 FIGSIZE_PAIR = (9.5, 4)
 
 
-def label(test: str, ds: xr.Dataset | None = None) -> str:
-    """A test's legend entry, with its void ratio before shear when its history is given."""
+def paper_void_ratio(test: str) -> float:
+    """The void ratio before shear the paper reports for a test (Table 1; UC1-cyclic shears the UC1 sample)."""
+    from ..presets import TARGET_VOID_RATIO
+    return TARGET_VOID_RATIO["UC1" if test == "UC1-cyclic" else test]
+
+
+def label(test: str, ds: xr.Dataset | None = None, paper: bool = False) -> str:
+    """A test's legend entry, with its void ratio before shear when its history is given, and the paper's
+    beside it with ``paper``."""
     if ds is None or "void_ratio_before_shear" not in ds.attrs:
         return LABELS[test]
-    return f"{LABELS[test]}, e = {float(ds.attrs['void_ratio_before_shear']):.3f}"
+    out = f"{LABELS[test]}, e = {float(ds.attrs['void_ratio_before_shear']):.3f}"
+    return out + f" (paper {paper_void_ratio(test):.3f})" if paper else out
 
 
 def line(test: str) -> dict:
     """Colour and line style of a test's curves."""
     return {"color": COLORS[test], "ls": LINESTYLES[test]}
-
-
-def check_labels(fig) -> None:
-    """Raise ValueError unless every visible axes of ``fig`` that shows data has an x and a y label, its
-    own or that of an axes it shares the axis with (a column of panels labelled once at the bottom): a
-    figure a reader cannot read fails the book's build."""
-    def labelled(ax, which):
-        get = (lambda a: a.get_xlabel()) if which == "x" else (lambda a: a.get_ylabel())
-        shared = (ax.get_shared_x_axes() if which == "x" else ax.get_shared_y_axes()).get_siblings(ax)
-        return any(get(a).strip() for a in shared)
-    for ax in fig.get_axes():
-        if not ax.get_visible() or not ax.has_data() or ax.name != "rectilinear" or ax.get_label() == "<colorbar>":
-            continue
-        if not (labelled(ax, "x") and labelled(ax, "y")):
-            raise ValueError(f"a figure's axes {ax.get_title()!r} lacks an axis label "
-                             f"(x: {ax.get_xlabel()!r}, y: {ax.get_ylabel()!r})")
-
-
-_CHECKED = []
-
-
-def _check_figures_when_drawn():
-    """Run :func:`check_labels` on every figure the book shows (once per process): in ``plt.show``, so that
-    the cell fails, and when a figure is printed (a figure shown at the end of a cell: the error then
-    stands in the page, which the checks of the built book refuse)."""
-    if _CHECKED:
-        return
-    import matplotlib.pyplot as plt
-    from matplotlib.backend_bases import FigureCanvasBase
-    plain_print, plain_show = FigureCanvasBase.print_figure, plt.show
-
-    def checked_print(self, *args, **kwargs):
-        check_labels(self.figure)
-        return plain_print(self, *args, **kwargs)
-
-    def checked_show(*args, **kwargs):
-        for num in plt.get_fignums():
-            check_labels(plt.figure(num))
-        return plain_show(*args, **kwargs)
-    FigureCanvasBase.print_figure = checked_print
-    plt.show = checked_show
-    _CHECKED.append(True)
-
-
-def style():
-    """Matplotlib defaults readable at book width; figures at twice the pixel density (sharp on a
-    high-resolution screen); every figure drawn must label its axes (:func:`check_labels`)."""
-    import matplotlib as mpl
-    try:  # in a notebook kernel, draw inline even when MPLBACKEND=Agg is exported (make book does)
-        from IPython import get_ipython
-        ip = get_ipython()
-        if ip is not None and getattr(ip, "kernel", None) is not None:
-            ip.run_line_magic("matplotlib", "inline")
-            ip.run_line_magic("config", "InlineBackend.figure_formats = ['retina']")
-    except ImportError:
-        pass
-    _check_figures_when_drawn()
-    mpl.rcParams.update({"figure.figsize": FIGSIZE, "font.size": 12, "axes.labelsize": 12,
-                         "axes.titlesize": 12, "legend.fontsize": 10, "xtick.labelsize": 11, "ytick.labelsize": 11,
-                         "axes.grid": True, "grid.alpha": 0.3, "figure.dpi": 100, "savefig.dpi": 120,
-                         "figure.constrained_layout.use": True})
 
 
 # --------------------------------------------------------------------------- figures
@@ -120,7 +67,7 @@ def fig3(hist):
     for t in MONOTONIC:
         ds = hist[t]
         g, p, q = 100 * ds["shear_strain"].values, ds["p"].values / 1e3, ds["q"].values / 1e3
-        a.plot(g, q, label=label(t, ds), **line(t))
+        a.plot(g, q, label=label(t, ds, paper=True), **line(t))
         b.plot(p, q, **line(t))
         st = claims.states(ds)
         marks = ([(st.peak, "^", "peak")] if st.peak >= 0 else []) + \
@@ -221,19 +168,22 @@ def _cycle_colours(n_max: int):
     return (lambda k: cmap(norm(k))), plt.cm.ScalarMappable(cmap=cmap, norm=norm)
 
 
-def _by_cycle(fig, ax, cyc, x, lw) -> float:
+def _by_cycle(fig, ax, cyc, x, lw, cycles=None, colorbar=True) -> float:
     """q (kPa) against ``x`` on ``ax``, one colour per cycle (each cycle drawn from the last record of the
-    one before), the ±q_amp lines and a colour bar; returns q_amp (kPa)."""
+    one before; only ``cycles`` where given), the ±q_amp lines and a colour bar; returns q_amp (kPa)."""
     q, cc = cyc["q"].values / 1e3, cyc["cycle"].values
     colour, sm = _cycle_colours(int(cc.max()))
-    for k in np.unique(cc):
+    for k in np.unique(cc) if cycles is None else cycles:
         s = np.flatnonzero(cc == k)
+        if not s.size:
+            continue
         s = np.concatenate([[s[0] - 1], s]) if s[0] > 0 else s
         ax.plot(x[s], q[s], color=colour(k), lw=lw)
     qa = float(cyc.attrs.get("q_amplitude", 60e3)) / 1e3
     for y in (qa, -qa):
         ax.axhline(y, **PAPER_STYLE)
-    fig.colorbar(sm, ax=ax, label="cycle N")
+    if colorbar:
+        fig.colorbar(sm, ax=ax if colorbar is True else colorbar, label="cycle N")
     return qa
 
 
@@ -250,12 +200,16 @@ def fig5(cyc):
     if nl > 0:
         a.axvline(nl, color="k", ls="--", lw=1.2, label=f"initial liquefaction (cycle {nl})")
     a.axvline(_paper_cycle(), label=f"the paper's cycle {_paper_cycle()}", **PAPER_STYLE)
+    if "void_ratio_before_shear" in cyc.attrs:
+        a.plot([], [], " ", label=label("UC1-cyclic", cyc, paper=True).replace("UC1-cyclic, ", ""))
     a.set(xlabel="number of cycles N", ylabel="axial strain (%)", title="(a) strain per cycle")
     a.legend(loc="best")
     qa = _by_cycle(fig, b, cyc, cyc["p"].values / 1e3, lw=1.0)
+    b.axvline(_paper_p0(), label="p'0 (paper)", **PAPER_STYLE)
     b.set(xlabel="mean effective stress p' (kPa)", ylabel="deviator stress q (kPa)",
           title=f"(b) stress path (q = ±{qa:g} kPa dotted)")
     b.set_xlim(left=0)
+    b.legend(loc="upper left")
     return fig
 
 
@@ -279,12 +233,21 @@ def fig_pore_pressure(cyc):
 
 
 def fig_loops(cyc):
-    """The q–ε_a loops of the cyclic test, one colour per cycle, with ±q_amp."""
+    """The q–ε_a loops of the cyclic test, one colour per cycle, with ±q_amp: one panel per entry of
+    :func:`liqdem.studies.cyclic.loop_panels`, each with its own strain axis: every cycle across the top,
+    and below it the zooms on the cycles before initial liquefaction and on the narrow loops."""
     import matplotlib.pyplot as plt
-    fig, ax = plt.subplots(figsize=FIGSIZE)
-    qa = _by_cycle(fig, ax, cyc, 100 * cyc["axial_strain"].values, lw=0.9)
-    ax.set(xlabel="axial strain ε_a (%)", ylabel="deviator stress q (kPa)",
-           title=f"q–ε_a loops (q = ±{qa:g} kPa dotted)")
+    from .cyclic import loop_panels
+    panels = loop_panels(cyc)
+    below = [chr(ord("b") + i) for i in range(len(panels) - 1)]
+    layout = [["a"] * max(len(below), 1)] + ([below] if below else [])
+    fig, named = plt.subplot_mosaic(layout, figsize=(FIGSIZE_PAIR[0], 4.0 + 3.4 * bool(below)))
+    axs = [named[k] for k in ["a"] + below]
+    ea = 100 * cyc["axial_strain"].values
+    for i, (ax, (title, ks)) in enumerate(zip(axs, panels)):
+        qa = _by_cycle(fig, ax, cyc, ea, lw=0.9, cycles=ks, colorbar=axs if i == len(axs) - 1 else False)
+        ax.set(xlabel="axial strain ε_a (%)", ylabel="deviator stress q (kPa)", title=f"({'abc'[i]}) {title}")
+    fig.suptitle(f"q–ε_a loops, one strain axis per panel (q = ±{qa:g} kPa dotted)", fontsize=12)
     return fig
 
 
@@ -333,9 +296,20 @@ def fig6(cyc):
     return fig
 
 
+def _log_ticks(axis, subs) -> None:
+    """Plain-number ticks on a log axis (0.5, 1, 2 rather than 5×10⁻¹, 10⁰): major ticks at ``subs`` times
+    the powers of ten, labelled with %g, and unlabelled minor ticks at the other integers."""
+    from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
+    axis.set_major_locator(LogLocator(base=10, subs=subs))
+    axis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
+    axis.set_minor_locator(LogLocator(base=10, subs=[k for k in range(1, 10) if k not in subs]))
+    axis.set_minor_formatter(NullFormatter())
+
+
 def fig7(hist):
     """Fig. 7: mean vs COV of f_n for all four tests; (a) whole tests (log axes), the cyclic test as one
-    point per cycle (its means over the cycle) up to initial liquefaction; (b) near the start."""
+    point per cycle (its means over the cycle) up to initial liquefaction; (b) near the start, the cyclic
+    test record by record as a thin solid line. The legend gives our e and the paper's."""
     import matplotlib.pyplot as plt
     fig, axs = plt.subplots(1, 2, figsize=FIGSIZE_PAIR)
     m0 = max(float(hist[t]["fn_mean"].values[0]) for t in TESTS) * 1e3
@@ -350,12 +324,13 @@ def fig7(hist):
         if t == "UC1-cyclic":
             cn, mc = claims.cycle_means(ds, "fn_mean")
             _, cv = claims.cycle_means(ds, "fn_cov")
-            axs[0].plot(cv, 1e3 * mc, marker="o", ms=4, lw=0.8, label=label(t, ds) + " (per cycle)", **line(t))
-            axs[1].plot(c, m, lw=0.8, alpha=0.75, label=label(t, ds), **line(t))
+            axs[0].plot(cv, 1e3 * mc, marker="o", ms=4, lw=1.2, color=COLORS[t], ls="-",
+                        label=label(t, ds, paper=True) + " (per cycle)")
+            axs[1].plot(c, m, lw=0.7, color=COLORS[t], ls="-", label=label(t, ds, paper=True))
             ends = [(cv[0], 1e3 * mc[0]), (cv[-1], 1e3 * mc[-1])]
         else:
             for ax in axs:
-                ax.plot(c, m, lw=1.8, label=label(t, ds), **line(t))
+                ax.plot(c, m, lw=1.8, label=label(t, ds, paper=True), **line(t))
             ends = [(c[0], m[0]), (c[-1], m[-1])]
         for ax in axs:
             ax.plot(*ends[0], "o", color=COLORS[t], ms=7, mec="k")
@@ -363,7 +338,10 @@ def fig7(hist):
     a, b = axs
     a.set_xscale("log")
     a.set_yscale("log")
-    a.set(xlabel="COV of f_n (–)", ylabel="mean normal force ⟨f_n⟩ (mN)", title="(a) whole tests (log axes)")
+    _log_ticks(a.xaxis, (1.0, 1.5, 2.0, 3.0, 5.0, 7.0))
+    _log_ticks(a.yaxis, (1.0, 2.0, 5.0))
+    a.set(xlabel="COV of f_n (–), log scale", ylabel="mean normal force ⟨f_n⟩ (mN), log scale",
+          title="(a) whole tests")
     xall = np.concatenate(xs)
     b.set_xlim(max(0.0, 0.9 * float(xall.min())), float(np.quantile(xall, 0.99)) * 1.05)
     b.set_ylim(0, ylim)
