@@ -88,3 +88,22 @@ def test_the_sample_figures_of_a_hand_made_sample(close_figures):
     assert len(fig.axes[0].lines) == 6        # a marker line and the paper's e per sample
     fig = preparation_plots.size_distribution(SAMPLES)
     figures.check_labels(fig)
+
+
+def test_intro_verdict_counts_this_build_and_the_paper_size_ensemble():
+    from liqdem import claims
+    from liqdem.studies import status_tables
+    ids = [c.claim_id for c in status_tables.paper_claims()]
+    results = [claims.ClaimResult(claim_id=c, paper_statement="", our_result="", outcome=o)
+               for c, o in zip(ids, ["reproduced", "partly", "not reproduced"] * len(ids))]
+    uc1 = xr.Dataset(attrs={"scale": "quick", "n_particles": 4000})
+    v = ref.intro_verdict(results, uc1, None)
+    n = len(ids)
+    assert (v["i_n_claims"], v["i_reproduced"], v["i_partly"], v["i_not"]) == (n, len(ids[0::3]), len(ids[1::3]), len(ids[2::3]))
+    assert str(v["i_particles"]) == "4 000" and str(v["i_paper_particles"]) == f"{presets.SCALES['paper']:,}".replace(",", " ")
+    assert str(v["i_paper_held"]) == "–" and str(v["i_paper_missed"]) == "not run yet"
+    paper = load_beyond("paper_size_default.nc")
+    v = ref.intro_verdict(results, uc1, paper)
+    held = status_tables.at_paper_size(paper)
+    assert str(v["i_paper_held"]) == str(len(held["held"])) and str(v["i_paper_missed"]) == ", ".join(held["missed"])
+

@@ -120,3 +120,31 @@ def schema_readme(path=None) -> str:
     text = re.sub(r"\[([^\]]+)\]\((?!https?:)[^)]+\)", r"\1", text)
     return re.sub(r"^(#+) ", r"#\1 ", text, flags=re.M)
 
+
+
+def _count(n: int) -> str:
+    """An integer with a space between thousands (13 528)."""
+    return f"{int(n):,}".replace(",", " ")
+
+
+def intro_verdict(results, hist_uc1: xr.Dataset, paper: xr.Dataset | None) -> dict:
+    """The values of the introduction's first sentence: what this build reproduces at its size and what
+    the paper-size ensemble does not, by glue name: ``i_scale``, ``i_particles`` (this build's),
+    ``i_n_claims``, ``i_reproduced``, ``i_partly``, ``i_not`` (:func:`.status_tables.build_counts`) and
+    ``i_paper_particles``, ``i_paper_seeds``, ``i_paper_held``, ``i_paper_missed``
+    (:func:`.status_tables.at_paper_size`; "–" and "not run yet" without the file)."""
+    from ..presets import SCALES
+    from . import status_tables
+    from .tables import Plain
+    c = status_tables.build_counts(results)
+    out = {"i_scale": Plain(hist_uc1.attrs["scale"]), "i_particles": Plain(_count(hist_uc1.attrs["n_particles"])),
+           "i_n_claims": c["n_claims"], "i_reproduced": c["n_reproduced"], "i_partly": c["n_partly"],
+           "i_not": c["n_not"], "i_paper_particles": Plain(_count(SCALES["paper"]))}
+    if paper is None:
+        out.update(i_paper_seeds=Plain("not run yet"), i_paper_held=Plain("–"), i_paper_missed=Plain("not run yet"))
+        return out
+    v = status_tables.at_paper_size(paper)
+    out.update(i_paper_seeds=Plain(f"seeds {status_tables.runs(paper)['seeds']}"),
+               i_paper_held=Plain(len(v["held"])), i_paper_missed=Plain(", ".join(v["missed"]) or "none"))
+    return out
+
