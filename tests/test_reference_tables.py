@@ -31,12 +31,6 @@ def test_xfail_rows_read_the_literals_of_a_test_file(tmp_path):
     assert ref.xfail_rows()[0], "the committed test of the claims lists its expected failures"
 
 
-def test_schema_readme_drops_the_title_and_local_links(tmp_path):
-    f = tmp_path / "README.md"
-    f.write_text("# Title\n## Part\nSee [the schema](schema.json) and [web](https://x.org).\n")
-    assert ref.schema_readme(f) == "### Part\nSee the schema and [web](https://x.org).\n"
-
-
 def test_file_tables(tmp_path):
     xr.Dataset({"a": ("seed", [1.0, 2.0])}, attrs={"kind": "ensemble", "git_commit": "0123456789abcdef",
                                                   "created": "2026-12-24T10:11:12+00:00"}).to_netcdf(tmp_path / "e.nc")
@@ -107,3 +101,26 @@ def test_intro_verdict_counts_this_build_and_the_paper_size_ensemble():
     held = status_tables.at_paper_size(paper)
     assert str(v["i_paper_held"]) == str(len(held["held"])) and str(v["i_paper_missed"]) == ", ".join(held["missed"])
 
+
+def test_schema_tables_read_the_json(tmp_path):
+    import json
+    f = tmp_path / "schema.json"
+    f.write_text(json.dumps({"schema_version": "9.9.9", "kinds": {
+        "history": {"description": "A `history`.", "attributes": [{}], "variables": [
+            {"name": "p", "dims": ["record"], "units": "Pa", "required": True, "meaning": "Mean `p`."},
+            {"name": "cycle_number", "dims": ["cycle_index"], "units": "1", "required": False,
+             "group": "cycle_table", "meaning": "Cycle."},
+            {"name": "x", "dims": None, "units": "m", "required": False, "meaning": "X."}]},
+        "checkpoint": {"description": "C.", "extends": "history", "attributes": [], "variables": [{"name": "y"}]},
+        "ensemble": {"description": "E.", "attributes": [], "variables": []}}}))
+    assert ref.schema_version(f) == "9.9.9"
+    rows, header = ref.schema_variable_rows("history", f)
+    assert rows == [["p", "record", "Pa", "always", "Mean p."],
+                    ["cycle_<wbr>number", "cycle_<wbr>index", "1", "cyclic tests", "Cycle."],
+                    ["x", "(grid)", "m", "optional", "X."]] and header[2] == "units"
+    assert ref._breakable("a[k]<b") == "a[<wbr>k]&lt;b"
+    rows, _ = ref.schema_kind_rows(f)
+    assert rows == [["history", "A history.", "3", 1], ["checkpoint", "C.", "1 + those of history", 0],
+                    ["ensemble", "E.", "its own per file", 0]]
+    # the committed schema: every history variable has its units
+    assert all(r[2] != "–" for r in ref.schema_variable_rows()[0])

@@ -1,7 +1,8 @@
 """The book's reference tables: the knobs of a case, the files of a build and of the campaigns, the
-runs behind a build, the claims expected not to hold, and what the scales cost.
+runs behind a build, the claims expected not to hold, what the scales cost, the kinds and variables of
+the data schema, and the values of the introduction's first sentence.
 
-Each function returns (rows, header) for :func:`.tables.html_table`; sizes in MB, times in minutes.
+The table functions return (rows, header) for :func:`.tables.html_table`; sizes in MB, times in minutes.
 """
 
 from __future__ import annotations
@@ -112,16 +113,6 @@ def xfail_rows(test_file=None) -> tuple[list[list], list[str]]:
                   "reason recorded in the test"]
 
 
-def schema_readme(path=None) -> str:
-    """``data_schema/README.md`` as a section of a page: without its title, relative links reduced to
-    their words, every heading one level down."""
-    text = Path(path or repo_root() / "data_schema" / "README.md").read_text()
-    text = text.split("\n", 1)[1]
-    text = re.sub(r"\[([^\]]+)\]\((?!https?:)[^)]+\)", r"\1", text)
-    return re.sub(r"^(#+) ", r"#\1 ", text, flags=re.M)
-
-
-
 def _count(n: int) -> str:
     """An integer with a space between thousands (13 528)."""
     return f"{int(n):,}".replace(",", " ")
@@ -148,3 +139,48 @@ def intro_verdict(results, hist_uc1: xr.Dataset, paper: xr.Dataset | None) -> di
                i_paper_held=Plain(len(v["held"])), i_paper_missed=Plain(", ".join(v["missed"]) or "none"))
     return out
 
+
+SCHEMA_GROUPS = {None: "always", "cycle_table": "cyclic tests", "snapshots": "with snapshots",
+                 "snapshot_particles": "with snapshots (since 1.1.0)"}
+"""When a history variable is there, by its schema group."""
+
+
+def _schema(path=None) -> dict:
+    import json
+    return json.loads(Path(path or repo_root() / "data_schema" / "schema.json").read_text())
+
+
+def schema_kind_rows(path=None) -> tuple[list[list], list[str]]:
+    """Rows (kind, what it holds, number of variables, of attributes) of every kind of ``schema.json``; a
+    kind that extends another counts its own variables and names the one it extends."""
+    rows = []
+    for name, k in _schema(path)["kinds"].items():
+        n_var = (f"{len(k['variables'])}" + (f" + those of {k['extends']}" if k.get("extends") else "")
+                 if k["variables"] else "its own per file")
+        rows.append([name, k["description"].replace("`", "").replace("*", ""), n_var, len(k["attributes"])])
+    return rows, ["kind", "what it holds", "variables", "attributes"]
+
+
+def _breakable(text: str) -> str:
+    """``text`` as HTML that a narrow column may wrap after an underscore, a bracket, a colon or a comma
+    (long names such as ``snapshot_contact[snapshot_offset[k]:…]`` otherwise widen the table)."""
+    return re.sub(r"([_\[:,])", r"\1<wbr>", html.escape(text))
+
+
+def schema_variable_rows(kind: str = "history", path=None) -> tuple[list[list], list[str]]:
+    """Rows (variable, dimensions, units, when it is there, meaning) of one kind of ``schema.json``, in the
+    schema's order, as HTML cells (:func:`_breakable`); units as the file writes them ("1": dimensionless
+    or a count)."""
+    rows = []
+    for v in _schema(path)["kinds"][kind]["variables"]:
+        when = SCHEMA_GROUPS.get(v.get("group"), v.get("group"))
+        when = when if v.get("required", True) or v.get("group") else "optional"
+        cells = [v["name"], ", ".join(v.get("dims") or []) or "(grid)", v.get("units", "–"), when,
+                 v["meaning"].replace("`", "")]
+        rows.append([_breakable(c) for c in cells])
+    return rows, ["variable", "dimensions", "units", "present", "meaning"]
+
+
+def schema_version(path=None) -> str:
+    """The version of ``schema.json``."""
+    return str(_schema(path)["schema_version"])
