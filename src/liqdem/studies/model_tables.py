@@ -20,6 +20,7 @@ from ..presets import MU_PREP
 from ..params import Material
 from . import study
 from .ensemble import sample_void_ratios
+from .tables import number
 from .figures import Plain
 
 
@@ -49,15 +50,49 @@ def model_form_values(study_rows: list[dict]) -> dict:
     """The model-form study's summary: ``mf_rows_done`` and ``mf_rows_complete`` (:func:`study.counts`) of
     ``mf_rows_total`` (boundaries × readings), ``mf_best`` and ``mf_best_distance`` (the :func:`study.closest`
     row and its distance, 'none yet' / '–' without one), ``mf_nl_rows`` and ``mf_resp_rows`` (the rows of
-    :func:`study.best_on_n_l` and :func:`study.best_on_responses`, 'name (k of n)' listings)."""
+    :func:`study.best_on_n_l` and :func:`study.best_on_responses`, 'name (k of n)' listings),
+    ``mf_rows_total_words`` ('six'), ``mf_best_default`` (whether the closest row is today's default, a
+    clause) and ``mf_within`` (the rows whose every sample lies within ±0.01 of the paper's e, a clause)."""
     done, complete = study.counts(study_rows)
     best = study.closest(study_rows)
     return {"mf_rows_done": done, "mf_rows_complete": complete,
             "mf_rows_total": len(study.BOUNDARIES) * len(study.STUDY_LEVER_ARMS),
+            "mf_rows_total_words": Plain(number(len(study.BOUNDARIES) * len(study.STUDY_LEVER_ARMS))),
             "mf_best": Plain("none yet" if best is None else study.name(best)),
             "mf_best_distance": Plain("–" if best is None else f"{best['distance']:.3f}"),
             "mf_nl_rows": _listing(study.best_on_n_l(study_rows), "n_l_within"),
-            "mf_resp_rows": _listing(study.best_on_responses(study_rows), "response_matches")}
+            "mf_resp_rows": _listing(study.best_on_responses(study_rows), "response_matches"),
+            "mf_best_default": Plain(_best_is_default(best)), "mf_within": Plain(_within(study_rows))}
+
+
+def _best_is_default(best: dict | None) -> str:
+    from .. import presets
+    default = f"{presets.DEFAULT_BOUNDARY} / {presets.ROLLING_LEVER_ARM}"
+    if best is None:
+        return f"today's default is {default}"
+    return "it is today's default" if study.name(best) == default else f"today's default is {default}, not this row"
+
+
+def _within(study_rows: list[dict]) -> str:
+    """'No row comes' or 'walls / length comes' (… within ±E_TOL of the paper's void ratios): the rows whose
+    every sample's seed-mean e (at the size its distance is measured) lies within the rule's tolerance."""
+    from .paper_size import E_TOL, PAPER_E
+    near = [study.name(r) for r in study_rows if r.get("e_mean_for_distance")
+            and all(abs(r["e_mean_for_distance"][s] - PAPER_E[s]) <= E_TOL for s in PAPER_E)]
+    return (("No row comes" if not near else ", ".join(near) + (" comes" if len(near) == 1 else " come"))
+            + f" within ±{E_TOL:g} of the paper's void ratios")
+
+
+def e_scatter(quick: xr.Dataset, paper: xr.Dataset | None) -> dict:
+    """The standard deviation of e before shear between the seeds (ddof 1), lowest–highest over the three
+    samples: ``e_sd_quick`` of the robustness campaign, ``e_sd_paper`` of the default's paper-size ensemble
+    ('–' without it), three decimals."""
+    def span(ds):
+        if ds is None:
+            return "–"
+        sd = [float(ds["void_ratio_before_shear"].sel(test_all=t).std(ddof=1)) for t in ("UC1", "UC2", "UC3")]
+        return f"{min(sd):.3f}–{max(sd):.3f}"
+    return {"e_sd_quick": Plain(span(quick)), "e_sd_paper": Plain(span(paper))}
 
 
 def classified_earlier(beyond) -> dict[str, str]:
@@ -116,3 +151,73 @@ def calibrated_table(study_rows: list[dict]) -> tuple[list[list[str]], list[str]
     k = study.TABLE_HEADER.index("distance to the paper's e")
     return ([t[:k] + t[k + 1:k + 2] for t in study.table_rows(study_rows)],
             study.TABLE_HEADER[:k] + study.TABLE_HEADER[k + 1:k + 2])
+
+
+def sci(x: float) -> str:
+    """A number as the chapter writes a power of ten: 5·10⁻² (one significant digit)."""
+    m, e = f"{x:.0e}".split("e")
+    sup = str.maketrans("-0123456789", "⁻⁰¹²³⁴⁵⁶⁷⁸⁹")
+    return f"{m}·10{str(int(e)).translate(sup)}"
+
+
+def knob_values(lever: dict) -> dict:
+    """The numbers of the model chapter's text on the rolling limit and the time step: ``s_length``, the
+    factor s that gives the ``contact_radius`` reading the yield rotation of the ``length`` reading (their
+    lever arms' ratio at the start of shear, :func:`contact_radius_lever`), ``s_lo`` / ``s_hi`` (the range
+    the knob supports, :mod:`liqdem.knobs`), ``theta_radius_rstar`` (θ_y of ``radius`` with R*², pruned as
+    locked rolling, :func:`paper_size.yield_rotation`), ``dt_fraction`` and ``wall_servo_gain`` (the
+    defaults of :class:`~liqdem.params.Integration` and :class:`~liqdem.protocols.preparation.PreparationConfig`)."""
+    from .. import knobs
+    from ..params import Integration
+    from ..protocols.preparation import PreparationConfig
+    from .paper_size import yield_rotation
+    lo, hi = knobs.get("rolling_limit_scale").supported
+    return {"s_length": Plain(f"{lever['length_over_R'] / lever['lr_over_R']:.1f}"), "s_lo": Plain(f"{lo:g}"),
+            "s_hi": Plain(f"{hi:g}"), "theta_radius_rstar": Plain(sci(yield_rotation("radius", "r_star"))),
+            "dt_fraction": Plain(f"{Integration().dt_fraction:g}"),
+            "wall_servo_gain": Plain(f"{PreparationConfig().wall_servo_gain:g}")}
+
+
+def dt_tried(beyond) -> dict:
+    """What the time-step check of the performance chapter found for the factors other than the default's,
+    from the files of ``beyond``: a factor is the same as the default when :func:`dt_check.compare` finds it
+    safe on ``dt_convergence.nc`` and, where the pooled UC3 seeds are there (``size.nc``,
+    ``dt_convergence_size.nc``, ``dt_convergence_uc3.nc``), the fraction of seeds that flow does not move
+    beyond its tolerance (:func:`dt_check.count_shift`).  Returns ``dt_tried`` ('0.3 and 0.4') and
+    ``dt_found`` ('found neither the same', 'found 0.3 the same within the seed scatter', 'has not finished')."""
+    from . import dt_check
+    beyond = Path(beyond)
+    if not (beyond / "dt_convergence.nc").exists():
+        return {"dt_tried": Plain("other factors"), "dt_found": Plain("has not run yet")}
+    dt = xr.load_dataset(beyond / "dt_convergence.nc")
+    got = [c for c in dt_check.compare(dt_check.rows(dt)) if not np.isclose(c["dt_fraction"], dt_check.REFERENCE)]
+    pool = [beyond / f for f in ("size.nc", "dt_convergence_size.nc", "dt_convergence_uc3.nc")]
+    flows = {}
+    if all(f.exists() for f in pool):
+        pooled = dt_check.pooled_responses("UC3", [xr.load_dataset(f) for f in pool] + [dt])
+        flows = {r["dt_fraction"]: r["within"] for r in dt_check.count_shift(pooled, "flows")}
+    same = {c["dt_fraction"]: None if c["safe"] is None else bool(c["safe"] and flows.get(c["dt_fraction"], True) is not False)
+            for c in got}
+    tried = [f"{f:g}" for f in same]
+    names = (", ".join(tried[:-1]) + (" and " if len(tried) > 1 else "") + tried[-1]) if tried else "no other factor"
+    if None in same.values():
+        found = "has not finished"
+    elif not any(same.values()):
+        found = "found " + ("neither" if len(same) == 2 else "it not" if len(same) == 1 else "none") + " the same"
+    else:
+        found = "found " + " and ".join(f"{f:g}" for f, v in same.items() if v) + " the same within the seed scatter"
+    return {"dt_tried": Plain(names), "dt_found": Plain(found)}
+
+
+def seed_values(study_rows: list[dict], calibrations: dict, calibrated_rows: list[dict]) -> dict:
+    """The seeds the model chapter's sentences name: ``mf_seeds`` (the model-form rows'), ``cal_nseeds`` and
+    ``cal_seeds`` (the default row's calibration record), ``len_seeds`` (the ``length`` row's record) and
+    ``calrows_seeds`` (the calibrated rows' tests), '1–3' / 'three'."""
+    from .. import presets
+    from .tables import number
+    from .figures import seed_span
+    rec = calibrations[(presets.DEFAULT_BOUNDARY, presets.ROLLING_LEVER_ARM)]["row"]["seeds"]
+    return {"mf_seeds": Plain(seed_span([s for r in study_rows for s in r.get("seeds", [])])),
+            "cal_nseeds": Plain(number(len(rec))), "cal_seeds": Plain(seed_span(rec)),
+            "len_seeds": Plain(seed_span(calibrations[("walls", "length")]["row"]["seeds"])),
+            "calrows_seeds": Plain(seed_span([s for r in calibrated_rows for s in r.get("seeds", [])]))}

@@ -1,0 +1,155 @@
+"""The rolling-limit map of ``book/campaigns/rolling_scale.md`` as the book shows it: the table of the
+flow boundary and the rule's μ_prep per s, N_L per s from stage B, and the figure of e_b against s with
+the band.  The analysis itself (fits, band, s*) is :mod:`.flow_boundary`."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..campaign import liquefied_n_l
+from .flow_boundary import OTHER_READING
+
+MAP_HEADER = ["s", "UC3 cases flowing", "e_b, interior (exact volume)", "width w", "e_b, global",
+              "μ_prep UC1 / UC2 / UC3 (rule)", "N_L per seed (stage B)"]
+
+
+def _e(b) -> str:
+    return f"{b.e_b:.4f}" if b.inside else f"beyond the sweep ({b.side})"
+
+
+def n_l_per_scale(files) -> dict:
+    """{s: N_L per seed (−1: none within the cycle limit, NaN: not done)} from stage B's combined files
+    (UC1-cyclic, one ``rolling_limit_scale`` value each, or several)."""
+    out = {}
+    for ds in files:
+        d = ds.sel(test="UC1-cyclic") if "test" in ds.dims else ds
+        d = d.sel(scale=d["scale"].values[0]) if "scale" in d.dims else d
+        for s in np.atleast_1d(d["rolling_limit_scale"].values):
+            r = d.sel(rolling_limit_scale=s) if "rolling_limit_scale" in d.dims else d
+            r = r.squeeze()
+            nl = np.where(np.atleast_1d(r["status"].values) == 0,
+                          np.atleast_1d(r["initial_liquefaction_cycle"].values).astype(float), np.nan)
+            out[float(s)] = nl
+    return out
+
+
+def median_n_l(n_l) -> float:
+    """The median N_L of the seeds that liquefied (NaN if none did)."""
+    v = liquefied_n_l(n_l)
+    return float(np.median(v)) if v.size else math.nan
+
+
+def map_table(outcome: dict, mu_prep: dict, n_l: dict | None = None) -> tuple[list[list[str]], list[str]]:
+    """(rows, header) of the map: per s of ``outcome`` (:func:`.flow_boundary.rule_outcome`) the flowing
+    count, the interior and global boundary, the rule's μ_prep per sample (``mu_prep``:
+    :func:`.flow_boundary.mu_prep_per_scale`; "beyond" where the target lies outside the sweep) and
+    N_L per seed (``n_l``: :func:`n_l_per_scale`; "–" where stage B has not run)."""
+    rows = []
+    for r in outcome["rows"]:
+        s, i, g = r["s"], r["interior"], r["global"]
+        m = mu_prep.get(s, {})
+        mus = " / ".join("beyond" if not math.isfinite(m.get(k, math.nan)) else f"{m[k]:.3f}"
+                         for k in ("UC1", "UC2", "UC3"))
+        nl = (n_l or {}).get(s)
+        nl_text = "–" if nl is None else " ".join("–" if not math.isfinite(x) else ("none" if x <= 0 else f"{int(x)}")
+                                                  for x in nl)
+        rows.append([f"{s:g}", f"{i.n_flow} of {i.n}", _e(i), f"{i.w:.4f}" if i.inside else "–", _e(g), mus, nl_text])
+    return rows, list(MAP_HEADER)
+
+
+def fig_flow_boundary(outcome: dict):
+    """e_b (interior, exact volume) against s on a log axis, with the band of the rule (the default's UC2
+    and UC3 interior e at the paper's size, and its middle) and the other reading's range."""
+    import matplotlib.pyplot as plt
+    from . import figures
+    pts = [(r["s"], r["interior"].e_b) for r in outcome["rows"] if r["interior"].inside]
+    fig, ax = plt.subplots(figsize=figures.FIGSIZE)
+    lo, hi = sorted(outcome["edges"])
+    ax.axhspan(lo, hi, color="#0072B2", alpha=0.18, label="band: UC2 – UC3 interior e at 13 528 (default)")
+    ax.axhline(outcome["pick"]["middle"], color="#0072B2", lw=1, label="its middle (the rule's target)")
+    ax.axhspan(*OTHER_READING, color="0.6", alpha=0.25, hatch="//", label="the other reading of e (item 7)")
+    if pts:
+        s, e = zip(*pts)
+        ax.plot(s, e, "o-", color="#D55E00", label="flow boundary e_b (quick, 3 seeds × 4 μ_prep)")
+    ax.set_xscale("log")
+    ax.set_xticks([r["s"] for r in outcome["rows"]], [f"{r['s']:g}" for r in outcome["rows"]])
+    ax.minorticks_off()
+    ax.set_xlabel("rolling-limit factor s (1 = the default)")
+    ax.set_ylabel("interior void ratio e (inset 2 d50)")
+    ax.legend(fontsize=8, loc="best")
+    figures.check_labels(fig)
+    return fig
+
+
+def stage_b_specs(mu_prep: dict, seeds=(1, 2, 3)) -> dict:
+    """Stage B's campaign specs, written mechanically from the rule's μ_prep (``mu_prep``:
+    :func:`.flow_boundary.mu_prep_per_scale`): one spec per s, UC1-cyclic at quick scale on the UC1 sample
+    at its μ_prep (rounded to 4 decimals, as the calibration records), at the map's step.  Returns
+    {file name: YAML text}; an s whose UC1 μ_prep is beyond the sweep gets no spec (ValueError lists it)."""
+    missing = [s for s, m in mu_prep.items() if not math.isfinite(m.get("UC1", math.nan))]
+    if missing:
+        raise ValueError(f"UC1's mu_prep is beyond the sweep at s = {', '.join(f'{s:g}' for s in missing)}: "
+                         "add a preparation that brackets it before writing stage B")
+    out = {}
+    for s, m in sorted(mu_prep.items()):
+        tag = f"{s:g}".replace(".", "p")
+        out[f"rolling_scale_cyclic_s{tag}.yaml"] = "\n".join([
+            f"# Stage B of book/campaigns/rolling_scale.md at s = {s:g}: UC1-cyclic at quick scale on the UC1 sample",
+            f"# at the rule's mu_prep {m['UC1']:.4f} (written by liqdem.studies.rolling_scale.stage_b_specs from",
+            "# rolling_scale_map.nc and rolling_scale_map_dense.nc).  3 cases.",
+            f"# Run: liqdem campaign book/campaigns/rolling_scale_cyclic_s{tag}.yaml --workers 2   (resumable)",
+            f"name: rolling_scale_cyclic_s{tag}",
+            f"out: ../../data/beyond/rolling_scale_cyclic_s{tag}",
+            "samples: ../../data/beyond/samples",
+            "grid:",
+            "  test: [UC1-cyclic]",
+            f"  seed: [{', '.join(str(k) for k in seeds)}]",
+            "  scale: [quick]",
+            f"  mu_prep: [{m['UC1']:.4f}]",
+            f"  rolling_limit_scale: [{s:g}]",
+            "overrides:",
+            "  dt_fraction: 0.2          # the step of stage A",
+            ""])
+    return out
+
+
+CALIBRATION_TARGETS = ("UC1", "UC2", "UC3")
+
+
+def book_values(beyond) -> dict:
+    """Everything the model chapter shows of the map, from the committed files in ``beyond``
+    (``rolling_scale_map.nc``, ``rolling_scale_band.nc``, ``rolling_scale_map_dense.nc`` and stage B's
+    ``rolling_scale_cyclic_s*.nc`` where present): ``outcome`` (:func:`.flow_boundary.rule_outcome`),
+    ``mu_prep`` per s, ``n_l`` per s, ``table`` (rows, header), ``case`` ("picked" or "none") and the
+    glue ``values``.  The quick-scale targets of μ_prep are those of the default's calibration record."""
+    import json
+    from pathlib import Path
+
+    import xarray as xr
+
+    from .. import presets
+    from .flow_boundary import mu_prep_per_scale, rule_outcome
+    beyond = Path(beyond)
+    m = xr.load_dataset(beyond / "rolling_scale_map.nc")
+    out = rule_outcome(m, xr.load_dataset(beyond / "rolling_scale_band.nc"))
+    dense = beyond / "rolling_scale_map_dense.nc"
+    rec = json.loads(presets.calibration_file("walls", "contact_radius", "quick").read_text())
+    targets = {k: rec["targets"][k] for k in CALIBRATION_TARGETS}
+    mu = mu_prep_per_scale([m] + ([xr.load_dataset(dense)] if dense.exists() else []), targets)
+    n_l = n_l_per_scale([xr.load_dataset(f) for f in sorted(beyond.glob("rolling_scale_cyclic_s*.nc"))])
+    inside = [r for r in out["rows"] if r["interior"].inside]
+    weakest = min(inside, key=lambda r: r["s"]) if inside else None
+    b, p = out["band"], out["pick"]
+    values = {"rs_n_cases": int(sum(r["interior"].n for r in out["rows"])),
+              "rs_band_seeds": " / ".join(str(k) for k in b["UC3"]["seeds"]),
+              "rs_band_uc2": f"{b['UC2']['e_interior']:.4f}", "rs_band_uc3": f"{b['UC3']['e_interior']:.4f}",
+              "rs_middle": f"{p['middle']:.4f}", "rs_s_star": f"{p['s']:.3g}" if math.isfinite(p["s"]) else "none",
+              "rs_eb_max": f"{max(r['interior'].e_b for r in inside):.4f}" if inside else "–",
+              "rs_eb_min": f"{weakest['interior'].e_b:.4f}" if weakest else "–",
+              "rs_s_min": f"{weakest['s']:g}" if weakest else "–",
+              "rs_gap": f"{weakest['interior'].e_b - p['middle']:.3f}" if weakest else "–",
+              "rs_other": ", ".join(f"s = {s:g}" for s in out["other_reading"]) or "no s of the map"}
+    return {"outcome": out, "mu_prep": mu, "n_l": n_l, "table": map_table(out, mu, n_l),
+            "case": "picked" if math.isfinite(p["s"]) else "none", "values": values}
