@@ -90,16 +90,19 @@ def test_intro_verdict_counts_this_build_and_the_paper_size_ensemble():
     ids = [c.claim_id for c in status_tables.paper_claims()]
     results = [claims.ClaimResult(claim_id=c, paper_statement="", our_result="", outcome=o)
                for c, o in zip(ids, ["reproduced", "partly", "not reproduced"] * len(ids))]
-    uc1 = xr.Dataset(attrs={"scale": "quick", "n_particles": 4000})
+    uc1 = xr.Dataset(attrs={"scale": "quick", "n_particles": presets.SCALES["quick"]})
     v = ref.intro_verdict(results, uc1, None)
     n = len(ids)
     assert (v["i_n_claims"], v["i_reproduced"], v["i_partly"], v["i_not"]) == (n, len(ids[0::3]), len(ids[1::3]), len(ids[2::3]))
-    assert str(v["i_particles"]) == "4 000" and str(v["i_paper_particles"]) == f"{presets.SCALES['paper']:,}".replace(",", " ")
-    assert str(v["i_paper_held"]) == "–" and str(v["i_paper_missed"]) == "not run yet"
+    sizes = status_tables.scale_sizes()
+    assert str(v["i_particles"]) == str(sizes["n_particles_quick"]) and str(v["i_paper_particles"]) == str(sizes["n_particles_paper"])
+    assert str(v["i_paper_held"]) == "–" and str(v["i_paper_not"]) == "not run yet"
     paper = load_beyond("paper_size_default.nc")
     v = ref.intro_verdict(results, uc1, paper)
-    held = status_tables.at_paper_size(paper)
-    assert str(v["i_paper_held"]) == str(len(held["held"])) and str(v["i_paper_missed"]) == ", ".join(held["missed"])
+    got = status_tables.at_paper_size(paper)
+    assert str(v["i_paper_held"]) == str(len(got["held"]))
+    assert [m.claim for m in v["i_paper_not"].marks] == got["not"] and [m.claim for m in v["i_paper_partly"].marks] == got["partly"]
+    assert all(m.scope == "paper" for m in v["i_paper_not"].marks)
 
 
 def test_schema_tables_read_the_json(tmp_path):

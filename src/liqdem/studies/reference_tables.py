@@ -113,30 +113,30 @@ def xfail_rows(test_file=None) -> tuple[list[list], list[str]]:
                   "reason recorded in the test"]
 
 
-def _count(n: int) -> str:
-    """An integer with a space between thousands (13 528)."""
-    return f"{int(n):,}".replace(",", " ")
-
-
 def intro_verdict(results, hist_uc1: xr.Dataset, paper: xr.Dataset | None) -> dict:
     """The values of the introduction's first sentence: what this build reproduces at its size and what
-    the paper-size ensemble does not, by glue name: ``i_scale``, ``i_particles`` (this build's),
-    ``i_n_claims``, ``i_reproduced``, ``i_partly``, ``i_not`` (:func:`.status_tables.build_counts`) and
-    ``i_paper_particles``, ``i_paper_seeds``, ``i_paper_held``, ``i_paper_missed``
-    (:func:`.status_tables.at_paper_size`; "–" and "not run yet" without the file)."""
-    from ..presets import SCALES
+    the paper-size ensemble does not, by glue name: ``i_scale``, ``i_particles`` (this build's, written as
+    :func:`.status_tables.scale_sizes` writes them), ``i_n_claims``, ``i_reproduced``, ``i_partly``,
+    ``i_not`` (:func:`.status_tables.build_counts`) and ``i_paper_particles``, ``i_paper_seeds``,
+    ``i_paper_held`` (a count), ``i_paper_partly`` and ``i_paper_not`` (verdict marks of
+    :func:`.status_tables.at_paper_size`, so that the book checks them against the status chapter's;
+    "–" and "not run yet" without the file)."""
     from . import status_tables
     from .tables import Plain
     c = status_tables.build_counts(results)
-    out = {"i_scale": Plain(hist_uc1.attrs["scale"]), "i_particles": Plain(_count(hist_uc1.attrs["n_particles"])),
+    sizes = status_tables.scale_sizes()
+    scale = str(hist_uc1.attrs["scale"])
+    out = {"i_scale": Plain(scale),
+           "i_particles": sizes.get(f"n_particles_{scale}", Plain(hist_uc1.attrs["n_particles"])),
            "i_n_claims": c["n_claims"], "i_reproduced": c["n_reproduced"], "i_partly": c["n_partly"],
-           "i_not": c["n_not"], "i_paper_particles": Plain(_count(SCALES["paper"]))}
+           "i_not": c["n_not"], "i_paper_particles": sizes["n_particles_paper"]}
     if paper is None:
-        out.update(i_paper_seeds=Plain("not run yet"), i_paper_held=Plain("–"), i_paper_missed=Plain("not run yet"))
+        out.update(i_paper_seeds=Plain("not run yet"), i_paper_held=Plain("–"), i_paper_partly=Plain("not run yet"),
+                   i_paper_not=Plain("not run yet"))
         return out
     v = status_tables.at_paper_size(paper)
-    out.update(i_paper_seeds=Plain(f"seeds {status_tables.runs(paper)['seeds']}"),
-               i_paper_held=Plain(len(v["held"])), i_paper_missed=Plain(", ".join(v["missed"]) or "none"))
+    out.update(i_paper_seeds=Plain(f"seeds {status_tables.runs(paper)['seeds']}"), i_paper_held=Plain(len(v["held"])),
+               i_paper_partly=status_tables.verdict_marks(v, "partly"), i_paper_not=status_tables.verdict_marks(v, "not"))
     return out
 
 
