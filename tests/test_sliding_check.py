@@ -125,17 +125,6 @@ def test_the_cap_follows_a_falling_normal_force_and_below_it_the_shear_force_is_
             assert fs == pytest.approx(fs0, rel=1e-12) and fs < 0.5 * mat.friction * fn and not t.sliding[0]
 
 
-def test_markdown_rows_of_a_hand_made_result():
-    rec = sc.summary(np.array([1.0, 0.5, 1.0, 0.2]), fn=np.array([3.0, 1.0, 1.0, 1.0]), shear_strain=0.01, p=5e4,
-                     q=1e4, rolling_limit_fraction=0.25)
-    assert rec["strong_fraction"] == 1.0 and rec["weak_fraction"] == pytest.approx(1 / 3)
-    res = {"v": {"liqdem": [rec], "yade": None}}
-    assert sc.variant_rows(res, "v", strains=(0.01,)) == ["| v | 1.00 | 50.0 | 50.0 / 100.0 / 33.3 | – | – |"]
-    row = sc.chapter_rows([rec], "UC1")[0]
-    assert row.startswith("| UC1 | 1.0 | 50.0 | 50.0 |") and row.endswith("| 100.0 / 33.3 | 25.0 |")
-    assert row.count("|") == len(sc.TOLERANCES) + 6
-
-
 def _rolling_at_cap_while_the_overlap_grows():
     """Two spheres approaching (δ grows by about 1 % a step) with one spinning, μ_r = 0.12 (L_r = μ_r·a): after
     20 steps the rolling spring is at its cap.  Returns (sim, material, pair table, contact arrays)."""
@@ -169,3 +158,111 @@ def test_the_stored_rolling_moment_is_at_the_cap_of_the_last_force_evaluation():
 def test_the_measured_rolling_limit_agrees_with_the_kernel_when_the_overlap_changes():
     sim, mat, t, c = _rolling_at_cap_while_the_overlap_grows()
     assert bool(c["status"][0] & 2) == bool(t.rolling_at_limit[0])
+
+
+# ----------------------------------------------------------------------------- the chapter's section (sliding_book)
+
+TOLS = [0.0, 1e-9, 1e-6, 1e-3, 1e-2, 0.05]
+
+
+def _rec(g, p, f, strong=0.1, weak=0.5, **extra):
+    """A record at γ = ``g`` (1), p' = ``p`` (Pa) with the fraction ``f`` at every tolerance but ε = 0 (0.8 f)."""
+    return dict(shear_strain=g, p=p, fractions={repr(t): (0.8 * f if t == 0.0 else f) for t in TOLS},
+                strong_fraction=strong, weak_fraction=weak, kernel_flag_fraction=f, mean_ratio=0.7,
+                max_ratio=1.0 + 2.0 ** -50, rolling_limit_fraction=0.25, **extra)
+
+
+def _case(**kw):
+    base = dict(mu=0.32, damping=0.7, dt=1e-7, erate=35.0, relax_steps=5000, rolling=None, drained=False,
+                lateral_stress=95e3, rolling_every=10)
+    return dict(base, **kw)
+
+
+def _made(free=0.30, roll=0.80, shift=0.01):
+    """A hand-made check: each variant has records at γ = 0, 1 % and 10 % in both codes (YADE's fractions
+    ``shift`` above liqdem's); ``base`` liquefies at 10 % (p' = 1 kPa), where YADE is 0.1 above."""
+    def variant(f, case, p_end=1e5, strong=0.1):
+        liq = [_rec(0.0, 1e5, 0.02), _rec(0.01, 5e4, f, strong), _rec(0.10, p_end, f, strong)]
+        yade = [dict(r, fractions={k: v + shift for k, v in r["fractions"].items()}) for r in liq]
+        if p_end < 5e3:
+            yade[2] = dict(yade[2], fractions={k: v + 0.1 for k, v in liq[2]["fractions"].items()})
+        return {"case": case, "liqdem": liq, "yade": yade}
+    sc = {"base": variant(free, _case(), p_end=1e3), "drained": variant(free, _case(drained=True)),
+          "damping_0.2": variant(free + 0.02, _case(damping=0.2)), "slow_rate": variant(free - 0.04, _case(erate=3.5)),
+          "mu_0.5": variant(0.2, _case(mu=0.5), strong=0.03), "drained_mu_0.5": variant(0.2, _case(mu=0.5, drained=True)),
+          "rolling_paper": variant(roll, _case(rolling="paper"), strong=0.65),
+          "drained_rolling_paper": variant(roll, _case(rolling="paper", drained=True), strong=0.65),
+          "rolling_radius": variant(roll + 0.04, _case(rolling="radius")),
+          "rolling_mu_r_0.12": variant(free, _case(rolling="mu_r_0.12"))}
+    snaps = [dict(_rec(0.0, 1e5, 0.0), max_ratio=1.3), _rec(0.02, 9e4, 0.75), _rec(0.05, 8e4, 0.70), _rec(0.2, 7e4, 0.6)]
+    sample = lambda f, liq: {"records": [dict(_rec(0.0, 1e5, 0.01), liquefied=False),  # noqa: E731
+                                         dict(_rec(0.01, 5e4, f, rolling_limit_fraction_fn_overlap=0.3,
+                                                   rolling_kernel_flag_fraction=0.29), liquefied=liq)]}
+    return {"provenance": {"git_commit": "0123456789abcdef", "yade_version": "2023.02a-1"}, "tolerances": TOLS,
+            "histories": {t: {"band_2_10": {"git_commit": "fedcba9876543210"}, "snapshots": snaps} for t in ("UC1", "UC2")},
+            "samples": {f"{t}_{k}": sample(f, k == "free") for t in ("UC1", "UC2", "UC3")
+                        for k, f in (("rolling", 0.77), ("free", 0.3))}, "shared_case": sc}
+
+
+def test_book_values_of_a_hand_made_check():
+    from liqdem.studies import sliding_book as sb
+    r = sb.book_values(_made())
+    v = r["values"]
+    assert r["case"] == "spring"
+    assert str(v["sc_max_diff"]) == "1.0" and str(v["sc_max_diff_liq"]) == "10.0"   # the liquefied record apart
+    assert str(v["sc_free"]) == "30–31" and str(v["sc_roll"]) == "80–81" and str(v["sc_radius"]) == "84–85"
+    assert str(v["sc_roll_strong"]) == "65" and str(v["sc_free_strong"]) == "10"
+    assert str(v["sc_damp_rate"]) == "4"                     # slow_rate's 4 points; γ = 0 and the liquefied end left out
+    assert str(v["sc_liq_g"]) == "10" and str(v["sc_liq_p"]) == "1"
+    assert str(v["sc_tol_add"]) == "0.0" and str(v["sc_exact_miss"]) == "20"   # snapshots at 2 and 5 %, not 0 or 20 %
+    assert str(v["sc_max_excess"]) == "8.9 × 10⁻¹⁶" and str(v["sc_dt"]) == "10⁻⁷" and str(v["sc_p0"]) == "100.0"
+    assert str(v["sc_s_roll"]) == "77.0" and str(v["sc_liq_UC2"]) == "1.0" and str(v["sc_commit"]) == "0123456789"
+    assert sb.book_values(_made(shift=0.05))["case"] == "differ"
+    assert sb.book_values(_made(roll=0.30))["case"] == "agree"
+
+
+def test_tables_of_a_hand_made_check():
+    from liqdem.studies import sliding_book as sb
+    d = _made()
+    rows, head = sb.tolerance_table(d)
+    assert [r[:2] for r in rows] == [["UC1", "2.0"], ["UC1", "5.0"], ["UC2", "2.0"], ["UC2", "5.0"]]
+    assert rows[0][3:] == ["60.0", "75.0", "75.0", "75.0", "75.0", "75.0", "10.0 / 50.0", "25.0"] and len(head) == 11
+    rows, head = sb.shared_table(d, strains=(0.0, 0.01))
+    assert [r[:3] for r in rows] == [["liqdem", "0", "100.0"], ["YADE", "0", "100.0"], ["liqdem", "1", "50.0"],
+                                     ["YADE", "1", "50.0"]]
+    assert rows[3][6] == "31.0" and len(rows[3]) == len(head)
+    d["shared_case"]["slow_rate"]["yade"] = None
+    rows, head = sb.variant_table(d, picks=(("slow_rate", 0.01), ("rolling_paper", 0.1)))
+    assert rows[0] == ["undrained, ε̇_a = 3.5 s⁻¹", "1.0", "50.0", "26.0 / 10.0 / 50.0", "–", "–"]
+    assert rows[1][0] == "undrained, rolling, L_r = μ_r·a" and rows[1][5] == "81.0 / 65.0 / 50.0"
+    rows, head = sb.rolling_count_table(d, "UC3_rolling")
+    assert rows == [["1", "50.0", "25.0", "30.0", "29.0"]] and len(head) == 5
+
+
+def test_variant_names_and_powers_of_ten():
+    from liqdem.studies import sliding_book as sb
+    assert sb.label(_case(mu=0.5, drained=True, damping=0.2), _case()) == "drained, μ = 0.5, α = 0.2"
+    assert sb.label(_case(rolling="radius"), _case()) == "undrained, rolling, L_r = μ_r·R*"
+    assert sb._sci(1e-7) == "10⁻⁷" and sb._sci(3.5e-4) == "3.5 × 10⁻⁴" and sb._sci(100.0) == "10²"
+
+
+def test_pack_values_from_a_hand_made_header(tmp_path):
+    from liqdem.studies import sliding_book as sb
+    f = tmp_path / "p.txt"
+    f.write_text("# N 3\n# cell 1 1 1\n# porosity 0.4\n# stress_xx_yy_zz_Pa 9e4 1e5 1.1e5\n0 0 0 1e-4\n")
+    assert {k: str(v) for k, v in sb.pack_values(f).items()} == dict(sc_pack_n="3", sc_pack_e="0.667", sc_pack_p="100")
+
+
+def test_the_committed_check_reads_as_the_section_says():
+    """The committed file: the codes agree within AGREE_POINTS while p' lasts, the spring lifts the fraction, and
+    every table row is as wide as its header."""
+    from liqdem.studies import sliding_book as sb
+    d = sb.load()
+    r = sb.book_values(d)
+    assert r["case"] == "spring" and float(str(r["values"]["sc_max_diff"])) <= sb.AGREE_POINTS
+    assert str(r["values"]["sc_s_roll"]) == "77.1" and str(r["values"]["sc_s_free"]) == "30.2"
+    for rows, head in (sb.tolerance_table(d), sb.shared_table(d), sb.variant_table(d), sb.rolling_count_table(d)):
+        assert rows and all(len(x) == len(head) for x in rows)
+    assert len(sb.tolerance_table(d)[0]) == len(sb.band(d)) == 9
+    from liqdem.studies.sources import repo_root
+    assert str(sb.pack_values(repo_root() / d["provenance"]["pack"])["sc_pack_n"]) == "2000"

@@ -298,66 +298,6 @@ def run_all(variants=None, yade: bool = True, progress=print) -> dict:
     return out
 
 
-def table_rows(result: dict, variant: str, strains=(0.0, 0.005, 0.01, 0.02, 0.04, 0.06, 0.10)) -> list[str]:
-    """Markdown rows of a :func:`run_all` variant (both codes, the records nearest ``strains``): code, γ (%),
-    p' (kPa), the fractions (%) by tolerance, the kernel's (YADE's isSliding) flag fraction (%), the mean ratio."""
-    rows = []
-    for code in ("liqdem", "yade"):
-        recs = result[variant].get(code)
-        if not recs:
-            continue
-        g = np.array([r["shear_strain"] for r in recs])
-        picked = []
-        for target in strains:
-            k = int(np.argmin(np.abs(g - target)))
-            if abs(g[k] - target) <= 0.35 * max(target, 0.0025) and k not in picked:
-                picked.append(k)
-        for k in picked:
-            r = recs[k]
-            fr = " | ".join(f"{100 * r['fractions'][repr(float(t))]:.1f}" for t in TOLERANCES)
-            rows.append(f"| {variant} | {code} | {100 * r['shear_strain']:.2f} | {r['p'] / 1e3:.1f} | {fr} | "
-                        f"{100 * r['kernel_flag_fraction']:.1f} | {100 * r['strong_fraction']:.1f} | "
-                        f"{100 * r['weak_fraction']:.1f} | {r['mean_ratio']:.3f} |")
-    return rows
-
-
-TABLE_HEADER = ("| case | code | γ (%) | p' (kPa) | " + " | ".join(f"ε = {t:g}" for t in TOLERANCES)
-                + " | trial > cap (%) | strong (%) | weak (%) | mean ratio |\n|" + "---|" * (8 + len(TOLERANCES)))
-"""Header of :func:`table_rows`: fractions (%) of contacts with |F_s| ≥ (1 − ε)·μF_n; the kernel's (YADE's
-isSliding) flag; at the cap (ε = 1e-9) among contacts with F_n above / below the mean; mean |F_s|/(μF_n)."""
-
-
-def variant_rows(result: dict, variant: str, strains=(0.01, 0.02, 0.10), tolerance: float = 1e-3) -> list[str]:
-    """Markdown rows comparing the codes on a :func:`run_all` variant at the records nearest ``strains``: γ (%),
-    p' (kPa) and the fraction at the cap by ``tolerance`` (%), all / strong / weak contacts, liqdem then YADE."""
-    rows = []
-    for target in strains:
-        cells, g = [], math.nan
-        for code in ("liqdem", "yade"):
-            recs = result[variant].get(code)
-            if not recs:
-                cells.append("– | –")
-                continue
-            r = min(recs, key=lambda x: abs(x["shear_strain"] - target))
-            g = r["shear_strain"] if code == "liqdem" else g
-            cells.append(f"{r['p'] / 1e3:.1f} | {100 * r['fractions'][repr(float(tolerance))]:.1f} / "
-                         f"{100 * r['strong_fraction']:.1f} / {100 * r['weak_fraction']:.1f}")
-        rows.append(f"| {variant} | {100 * g:.2f} | " + " | ".join(cells) + " |")
-    return rows
-
-
-def chapter_rows(records: list[dict], label: str) -> list[str]:
-    """Markdown rows of chapter records (:func:`history_snapshots` or :func:`sample_case`'s): label, γ (%), p'
-    (kPa), the fractions (%) by tolerance, strong / weak (%) at ε = 1e-9, rolling-limit fraction (%)."""
-    out = []
-    for r in records:
-        fr = " | ".join(f"{100 * r['fractions'][repr(float(t))]:.1f}" for t in TOLERANCES)
-        out.append(f"| {label} | {100 * r['shear_strain']:.1f} | {r['p'] / 1e3:.1f} | {fr} | "
-                   f"{100 * r['strong_fraction']:.1f} / {100 * r['weak_fraction']:.1f} | "
-                   f"{100 * r['rolling_limit_fraction']:.1f} |")
-    return out
-
-
 def provenance(argv) -> dict:
     from ..ncio import git_commit
     return dict(git_commit=git_commit(), yade_version=sliding_peer.yade_version(), command=" ".join(argv),
