@@ -145,3 +145,19 @@ def test_two_files_with_different_seed_sets_are_judged_each_on_its_own_seeds():
     assert table[0][0] == "0.05" and table[0][-1] == "reference" and table[2][-1] == "not complete"
     with pytest.raises(ValueError, match="test UC3 is in two of the files"):
         dt_check.rows(uc3, uc3)
+
+
+def test_the_timed_check_compares_against_the_finest_step_and_counts_the_seeds_done():
+    from liqdem.studies import step_checks
+    uc3 = _one_test("UC3", [1, 2, 3, 4], [0.05, 0.1, 0.2],
+                    [[0.80, 0.80, 0.80], [0.82, 0.82, 0.82], [0.81, 0.81, 0.81], [np.nan, np.nan, 0.83]],
+                    "void_ratio_before_shear")
+    cyc = _one_test("UC1-cyclic", [1, 2, 3], [0.05, 0.1, 0.2],
+                    [[0.78, 0.78, 0.78], [0.79, 0.79, 0.79], [0.77, 0.77, 0.77]], "void_ratio_before_shear")
+    t = step_checks.timed(uc3, cyc)
+    assert t["rows"][0][0] == "0.05" and t["rows"][0][-1] == "reference"
+    assert t["values"]["timed_uc3_0.2"].text == "4 of 4" and t["values"]["timed_uc3_0.05"].text == "3 of 4"
+    assert t["values"]["timed_cyclic_0.1"].text == "3 of 3"
+    assert t["verdicts"] == [("0.1 against 0.05", None), ("0.2 against 0.05", None),   # seed 4 not done at 0.05
+                             ("0.2 against 0.1", None)]                                 # nor at 0.1
+    assert step_checks.timed(None, cyc)["rows"] is None

@@ -85,12 +85,13 @@ def _values(row: dict, name: str) -> np.ndarray:
 def compare(dt_rows: list[dict], reference: float = REFERENCE) -> list[dict]:
     """Each factor against ``reference``: per observable the mean, the shift of the mean from the
     reference's and the reference's seed standard deviation; the UC3 response counts; ``complete``
-    (every seed done for every observable) and ``safe`` (see the module docstring; None while not
-    complete or when the reference has fewer than two seeds)."""
+    (every seed done for every observable) and ``safe`` (see the module docstring; None while it or the
+    reference is not complete or when the reference has fewer than two seeds)."""
     ref = next((r for r in dt_rows if np.isclose(r["dt_fraction"], reference)), None)
     if ref is None:
         raise ValueError(f"dt_fraction: the reference {reference} is not in the campaign "
                          f"({', '.join(str(r['dt_fraction']) for r in dt_rows)})")
+    ref_complete = all(len(ref[k]) and np.isfinite(np.asarray(ref[k], float)).all() for k in OBSERVABLES)
     out = []
     for r in dt_rows:
         c = {"dt_fraction": r["dt_fraction"], "counts": {x: r["response_UC3"].count(x) for x in RESPONSES}}
@@ -114,7 +115,8 @@ def compare(dt_rows: list[dict], reference: float = REFERENCE) -> list[dict]:
         if c["failed"]:
             c["safe"] = False           # a case that fails at this factor (e.g. a preparation that does not converge)
         else:
-            c["safe"] = None if not c["complete"] or None in within else bool(all(within) and counts_ok)
+            c["safe"] = (None if not (c["complete"] and ref_complete) or None in within
+                         else bool(all(within) and counts_ok))
         out.append(c)
     return out
 

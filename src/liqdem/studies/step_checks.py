@@ -71,3 +71,31 @@ def load_all() -> dict:
     """The files of the checks by name (``dt``, ``size_new``, ``size_ref``, ``uc3``), None where missing."""
     return {"dt": load_beyond("dt_convergence.nc"), "size_new": load_beyond("dt_convergence_size.nc"),
             "size_ref": load_beyond("size.nc"), "uc3": load_beyond("dt_convergence_uc3.nc")}
+
+
+TIMED_FILES = ("dt_timed_uc3.nc", "dt_timed_cyclic.nc")
+"""The check of the preparation in physical time: UC3 (quick, seeds 1–10) and UC1-cyclic (quick, seeds 1–3)
+at the factors 0.2, 0.1 and 0.05, each file with the seeds it has run so far."""
+FINEST = 0.05
+
+
+def timed(uc3, cyclic) -> dict:
+    """The step check of the timed preparation (``dt_timed_uc3.nc``, ``dt_timed_cyclic.nc``; None when
+    missing): ``rows``/``header`` of :func:`.dt_check.table` against the finest factor (:data:`FINEST`),
+    ``verdicts``, a list of (label such as "0.2 against 0.05", True / False / None) for each other factor
+    against it and for 0.2 against 0.1 (the rolling-scale plan's wording), and glue ``values``: the seeds done
+    per test and factor."""
+    if uc3 is None or cyclic is None:
+        return {"rows": None, "header": [], "verdicts": [], "values": {}}
+    rows = dt_check.rows(uc3, cyclic)
+    table, header = dt_check.table(rows, reference=FINEST)
+    verdicts = [(f"{c['dt_fraction']:g} against {FINEST:g}", c["safe"])
+                for c in dt_check.compare(rows, reference=FINEST) if c["dt_fraction"] != FINEST]
+    verdicts.append(("0.2 against 0.1", next(c["safe"] for c in dt_check.compare(rows, reference=0.1)
+                                               if c["dt_fraction"] == 0.2)))
+    done = {}
+    for r in rows:
+        for k, test in (("e_UC3", "uc3"), ("n_l", "cyclic")):
+            ok = [s for s, v in zip(r["seeds_of"][k], r[k]) if v == v]          # NaN: not done
+            done[f"timed_{test}_{r['dt_fraction']:g}"] = Plain(f"{len(ok)} of {len(r['seeds_of'][k])}")
+    return {"rows": table, "header": header, "verdicts": verdicts, "values": done}
