@@ -72,4 +72,5 @@ def test_book_values_apply_the_rule_to_the_files_of_a_folder(tmp_path):
     assert v["values"]["rs_n_seeds"] == "three" and v["values"]["rs_n_s"] == "four"
     assert v["values"]["rs_n_cases"] == 48 and v["values"]["rs_s_min"] == "0.25"
     assert float(v["values"]["rs_gap"]) > 0 and v["n_l"][0.25].tolist() == [5, 7, 6]
+    assert v["values"]["rs_nl_medians"] == "6 at s = 0.25"
     assert v["table"][0][0][6] == "5 7 6" and math.isfinite(v["mu_prep"][0.25]["UC1"])

@@ -153,6 +153,8 @@ def book_values(beyond) -> dict:
               "rs_eb_min": f"{weakest['interior'].e_b:.4f}" if weakest else "–",
               "rs_s_min": f"{weakest['s']:g}" if weakest else "–",
               "rs_gap": f"{weakest['interior'].e_b - p['middle']:.3f}" if weakest else "–",
-              "rs_other": ", ".join(f"s = {s:g}" for s in out["other_reading"]) or "no s of the map"}
+              "rs_other": ", ".join(f"s = {s:g}" for s in out["other_reading"]) or "no s of the map",
+              "rs_nl_medians": "; ".join(f"{median_n_l(v):g} at s = {s:g}" for s, v in sorted(n_l.items())
+                                         if math.isfinite(median_n_l(v))) or "none yet"}
     return {"outcome": out, "mu_prep": mu, "n_l": n_l, "table": map_table(out, mu, n_l),
             "case": "picked" if math.isfinite(p["s"]) else "none", "values": values}
