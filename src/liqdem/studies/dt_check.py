@@ -82,6 +82,11 @@ def _values(row: dict, name: str) -> np.ndarray:
     return v[np.isfinite(v)]
 
 
+def _complete(row: dict) -> bool:
+    """Every seed of every observable done (an observable without seeds is not)."""
+    return all(len(row[k]) and np.isfinite(np.asarray(row[k], float)).all() for k in OBSERVABLES)
+
+
 def compare(dt_rows: list[dict], reference: float = REFERENCE) -> list[dict]:
     """Each factor against ``reference``: per observable the mean, the shift of the mean from the
     reference's and the reference's seed standard deviation; the UC3 response counts; ``complete``
@@ -91,11 +96,11 @@ def compare(dt_rows: list[dict], reference: float = REFERENCE) -> list[dict]:
     if ref is None:
         raise ValueError(f"dt_fraction: the reference {reference} is not in the campaign "
                          f"({', '.join(str(r['dt_fraction']) for r in dt_rows)})")
-    ref_complete = all(len(ref[k]) and np.isfinite(np.asarray(ref[k], float)).all() for k in OBSERVABLES)
+    ref_complete = _complete(ref)
     out = []
     for r in dt_rows:
         c = {"dt_fraction": r["dt_fraction"], "counts": {x: r["response_UC3"].count(x) for x in RESPONSES}}
-        c["complete"] = all(len(r[k]) and np.isfinite(np.asarray(r[k], float)).all() for k in OBSERVABLES)
+        c["complete"] = _complete(r)
         within = []                       # per observable: |shift| <= the reference's seed sd (None: unknown)
         for k in OBSERVABLES:
             a, b = _values(r, k), _values(ref, k)
