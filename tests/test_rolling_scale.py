@@ -74,3 +74,19 @@ def test_book_values_apply_the_rule_to_the_files_of_a_folder(tmp_path):
     assert float(v["values"]["rs_gap"]) > 0 and v["n_l"][0.25].tolist() == [5, 7, 6]
     assert v["values"]["rs_nl_medians"] == "6 at s = 0.25"
     assert v["table"][0][0][6] == "5 7 6" and math.isfinite(v["mu_prep"][0.25]["UC1"])
+
+
+def test_n_l_crossing_interpolates_in_log_s_and_says_the_side_when_nothing_brackets():
+    n_l = {0.25: np.array([5.0, 6, 5]), 0.4: np.array([8.0, 10, 8]), 1.0: np.array([13.0, 12, 11])}
+    c = rolling_scale.n_l_crossing(n_l, 9.0)
+    assert c["between"] == (0.4, 1.0)
+    # median 8 at 0.4 and 12 at 1.0: a quarter of the way in ln s
+    assert c["s"] == pytest.approx(0.4 * (1.0 / 0.4) ** 0.25, rel=1e-12)
+    low = rolling_scale.n_l_crossing(n_l, 3.0)
+    assert math.isnan(low["s"]) and low["between"] is None and low["side"] == "below"
+    assert rolling_scale.n_l_crossing(n_l, 20.0)["side"] == "above"
+    assert rolling_scale.n_l_crossing({0.4: np.array([9.0, 9, 8])}, 9.0)["s"] == 0.4
+    assert math.isnan(rolling_scale.n_l_crossing({}, 9.0)["s"])
+    # a seed that did not liquefy (NaN) does not enter the median
+    assert rolling_scale.n_l_crossing({0.25: np.array([5.0, np.nan, 7]), 1.0: np.array([11.0, 11, 11])},
+                                      9.0)["between"] == (0.25, 1.0)

@@ -41,6 +41,28 @@ def median_n_l(n_l) -> float:
     return float(np.median(v)) if v.size else math.nan
 
 
+def n_l_crossing(n_l: dict, target: float) -> dict:
+    """Where the median N_L of stage B (``n_l``: :func:`n_l_per_scale`) equals ``target``, interpolated
+    linearly in log s between the two neighbouring s that bracket it, as the rule interpolates e_b(s).
+    Returns ``{"s": s or NaN, "between": (s_lo, s_hi) or None, "side": "below"/"above"/None}``: ``side``
+    says where the target lies when no pair brackets it (every median above it: "below", i.e. a smaller s
+    would be needed)."""
+    pts = [(s, median_n_l(v)) for s, v in sorted(n_l.items())]
+    pts = [(s, m) for s, m in pts if math.isfinite(m)]
+    for (s0, m0), (s1, m1) in zip(pts, pts[1:]):
+        if min(m0, m1) <= target <= max(m0, m1) and m0 != m1:
+            t = (target - m0) / (m1 - m0)
+            return {"s": math.exp(math.log(s0) + t * (math.log(s1) - math.log(s0))), "between": (s0, s1),
+                    "side": None}
+    exact = [s for s, m in pts if m == target]
+    if exact:
+        return {"s": exact[0], "between": (exact[0], exact[0]), "side": None}
+    if not pts:
+        return {"s": math.nan, "between": None, "side": None}
+    # N_L grows with s, so a target below every median needs a weaker limit
+    return {"s": math.nan, "between": None, "side": "below" if all(m > target for _, m in pts) else "above"}
+
+
 def map_table(outcome: dict, mu_prep: dict, n_l: dict | None = None) -> tuple[list[list[str]], list[str]]:
     """(rows, header) of the map: per s of ``outcome`` (:func:`.flow_boundary.rule_outcome`) the flowing
     count, the interior and global boundary, the rule's μ_prep per sample (``mu_prep``:
@@ -129,7 +151,7 @@ def book_values(beyond) -> dict:
 
     import xarray as xr
 
-    from .. import presets
+    from .. import paper, presets
     from .flow_boundary import mu_prep_per_scale, rule_outcome
     beyond = Path(beyond)
     m = xr.load_dataset(beyond / "rolling_scale_map.nc")
@@ -156,5 +178,11 @@ def book_values(beyond) -> dict:
               "rs_other": ", ".join(f"s = {s:g}" for s in out["other_reading"]) or "no s of the map",
               "rs_nl_medians": "; ".join(f"{median_n_l(v):g} at s = {s:g}" for s, v in sorted(n_l.items())
                                          if math.isfinite(median_n_l(v))) or "none yet"}
+    cross = n_l_crossing(n_l, float(paper.LIQUEFACTION_CYCLE))
+    values["rs_nl_cross"] = (f"s ≈ {cross['s']:.2f} (between s = {cross['between'][0]:g} and "
+                             f"{cross['between'][1]:g})" if math.isfinite(cross["s"]) else
+                             f"no s of stage B (the target lies {cross['side']} them)" if cross["side"] else
+                             "not known yet")
+    values["rs_nl_done"] = number(sum(int(np.isfinite(v).all()) for v in n_l.values()))
     return {"outcome": out, "mu_prep": mu, "n_l": n_l, "table": map_table(out, mu, n_l),
             "case": "picked" if math.isfinite(p["s"]) else "none", "values": values}
