@@ -145,3 +145,27 @@ def test_the_rule_outcome_reads_the_band_from_its_file_and_finds_no_scale_when_a
     out = rule_outcome(ds, bd)
     assert out["edges"] == (pytest.approx(0.705), pytest.approx(0.725))
     assert math.isnan(out["pick"]["s"]) and "above" in out["pick"]["why"] and out["other_reading"] == []
+
+
+def test_the_rule_reads_several_map_files_and_refuses_one_scale_twice(tmp_path):
+    import xarray as xr
+    from liqdem.studies.flow_boundary import main, rule_outcome
+    strong, _ = _map_file()                              # s = 0.25 and 1.0: interior boundaries 0.745
+    weak = strong.assign_coords(rolling_limit_scale=[0.05, 0.1])
+    weak["void_ratio_interior_2d50"] = weak["void_ratio_interior_2d50"] - 0.03
+    # interior boundaries: 0.745 at s = 0.25, 0.74 at 1.0 (a case not done), 0.715 at 0.05, 0.71 at 0.1
+    dims = ("test", "seed", "scale")
+    e_i = np.array([[0.72, 0.72], [0.74, 0.74]])[:, :, None]                          # middle 0.73
+    bd = xr.Dataset({"void_ratio_interior_2d50": (dims, e_i), "void_ratio_before_shear": (dims, e_i + 0.05),
+                     "status": (dims, np.zeros(e_i.shape, np.int8))},
+                    coords={"test": ["UC2", "UC3"], "seed": [1, 2], "scale": ["paper"]})
+    out = rule_outcome([strong, weak], bd)
+    assert [r["s"] for r in out["rows"]] == [0.05, 0.1, 0.25, 1.0]
+    # the middle 0.73 between e_b 0.71 at s = 0.1 and 0.745 at s = 0.25, linear in ln s
+    assert out["pick"]["s"] == pytest.approx(0.1 * 2.5 ** ((0.73 - 0.71) / 0.035), rel=1e-9)
+    assert math.isnan(rule_outcome(strong, bd)["pick"]["s"])
+    with pytest.raises(ValueError, match="same rolling_limit_scale"):
+        rule_outcome([strong, strong], bd)
+    for name, ds in (("a.nc", strong), ("b.nc", weak), ("band.nc", bd)):
+        ds.to_netcdf(tmp_path / name)
+    assert main([str(tmp_path / "a.nc"), str(tmp_path / "b.nc"), str(tmp_path / "band.nc")]) == 0

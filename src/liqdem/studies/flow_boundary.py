@@ -209,10 +209,14 @@ this range (the paper's UC2 and UC3 e); the map says whether any s puts it there
 
 
 def rule_outcome(map_ds, band_ds) -> dict:
-    """The rule of ``book/campaigns/rolling_scale.md`` applied to a map file and a band file: ``rows``
+    """The rule of ``book/campaigns/rolling_scale.md`` applied to a map file (or several, each with its own
+    values of s: round 3's ``rolling_scale_map_weak.nc`` beside round 2's map) and a band file: ``rows``
     (:func:`map_rows`), ``band`` (:func:`band`), the band's interior e of UC2 and UC3, ``pick``
     (:func:`pick_scale`) and ``other_reading``: the s whose interior boundary lies in :data:`OTHER_READING`."""
-    rows = map_rows(map_ds)
+    maps = [map_ds] if hasattr(map_ds, "data_vars") else list(map_ds)
+    rows = sorted((r for m in maps for r in map_rows(m)), key=lambda r: r["s"])
+    if len({r["s"] for r in rows}) != len(rows):
+        raise ValueError("two map files hold the same rolling_limit_scale: combine them into one")
     b = band(band_ds)
     edges = (b["UC2"]["e_interior"], b["UC3"]["e_interior"])
     lo, hi = OTHER_READING
@@ -221,16 +225,17 @@ def rule_outcome(map_ds, band_ds) -> dict:
 
 
 def main(argv=None) -> int:
-    """Print the rule's outcome: ``python -m liqdem.studies.flow_boundary MAP.nc BAND.nc``."""
+    """Print the rule's outcome: ``python -m liqdem.studies.flow_boundary MAP.nc [MAP2.nc ...] BAND.nc``."""
     import argparse
 
     import xarray as xr
     ap = argparse.ArgumentParser(prog="python -m liqdem.studies.flow_boundary",
                                  description="the flow boundary per rolling-limit scale s, the band and the s the rule picks")
-    ap.add_argument("map", help="combined file of rolling_scale_map.yaml")
+    ap.add_argument("map", nargs="+", help="combined file(s) of rolling_scale_map.yaml (and of "
+                    "rolling_scale_map_weak.yaml: each file its own values of s)")
     ap.add_argument("band", help="combined file of rolling_scale_band.yaml")
     a = ap.parse_args(argv)
-    out = rule_outcome(xr.load_dataset(a.map), xr.load_dataset(a.band))
+    out = rule_outcome([xr.load_dataset(f) for f in a.map], xr.load_dataset(a.band))
     for r in out["rows"]:
         i, g = r["interior"], r["global"]
         print(f"s = {r['s']:g}: e_b interior {i.e_b:.4f} (w {i.w:.4f}, {i.n_flow}/{i.n} flow{', ' + i.side if i.side else ''}), "

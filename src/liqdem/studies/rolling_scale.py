@@ -142,7 +142,8 @@ CALIBRATION_TARGETS = ("UC1", "UC2", "UC3")
 
 def book_values(beyond) -> dict:
     """Everything the model chapter shows of the map, from the committed files in ``beyond``
-    (``rolling_scale_map.nc``, ``rolling_scale_band.nc``, ``rolling_scale_map_dense.nc`` and stage B's
+    (``rolling_scale_map.nc``, round 3's ``rolling_scale_map_weak.nc`` where present, ``rolling_scale_band.nc``,
+    ``rolling_scale_map_dense.nc`` and stage B's
     ``rolling_scale_cyclic_s*.nc`` where present): ``outcome`` (:func:`.flow_boundary.rule_outcome`),
     ``mu_prep`` per s, ``n_l`` per s, ``table`` (rows, header), ``case`` ("picked" or "none") and the
     glue ``values``.  The quick-scale targets of μ_prep are those of the default's calibration record."""
@@ -154,12 +155,14 @@ def book_values(beyond) -> dict:
     from .. import paper, presets
     from .flow_boundary import mu_prep_per_scale, rule_outcome
     beyond = Path(beyond)
-    m = xr.load_dataset(beyond / "rolling_scale_map.nc")
-    out = rule_outcome(m, xr.load_dataset(beyond / "rolling_scale_band.nc"))
+    maps = [xr.load_dataset(beyond / f) for f in ("rolling_scale_map.nc", "rolling_scale_map_weak.nc")
+            if (beyond / f).exists()]
+    m = maps[0]
+    out = rule_outcome(maps, xr.load_dataset(beyond / "rolling_scale_band.nc"))
     dense = beyond / "rolling_scale_map_dense.nc"
     rec = json.loads(presets.calibration_file("walls", "contact_radius", "quick").read_text())
     targets = {k: rec["targets"][k] for k in CALIBRATION_TARGETS}
-    mu = mu_prep_per_scale([m] + ([xr.load_dataset(dense)] if dense.exists() else []), targets)
+    mu = mu_prep_per_scale(maps + ([xr.load_dataset(dense)] if dense.exists() else []), targets)
     n_l = n_l_per_scale([xr.load_dataset(f) for f in sorted(beyond.glob("rolling_scale_cyclic_s*.nc"))])
     inside = [r for r in out["rows"] if r["interior"].inside]
     weakest = min(inside, key=lambda r: r["s"]) if inside else None
@@ -167,7 +170,7 @@ def book_values(beyond) -> dict:
     from .tables import number
     values = {"rs_n_cases": int(sum(r["interior"].n for r in out["rows"])),
               "rs_n_seeds": number(int(m.sizes["seed"])), "rs_n_mu": number(int(m.sizes["mu_prep"])),
-              "rs_n_s": number(int(m.sizes["rolling_limit_scale"])),
+              "rs_n_s": number(len(out["rows"])),
               "rs_band_seeds": " / ".join(str(k) for k in b["UC3"]["seeds"]),
               "rs_band_uc2": f"{b['UC2']['e_interior']:.4f}", "rs_band_uc3": f"{b['UC3']['e_interior']:.4f}",
               "rs_middle": f"{p['middle']:.4f}", "rs_s_star": f"{p['s']:.3g}" if math.isfinite(p["s"]) else "none",
