@@ -156,3 +156,28 @@ def test_psi_and_the_flow_boundary_in_psi_on_a_known_line():
     assert r.boundary_interior.e_b == pytest.approx(0.815 - 0.04 - r.e_cs_interior)
     assert got["pooled"].e_b == pytest.approx(r.boundary.e_b) and got["pooled"].n == 8
 
+
+def test_the_book_table_reads_the_analysis():
+    from liqdem.studies.critical_state_book import csl_table
+    from liqdem.studies.flow_boundary import Boundary
+    line = cs.CSL(0.95, 0.03, 7, 0.005)
+    r = cs.ScaleResult(0.25, 12, 7, line, line, 0.8118, 0.8118, np.zeros(12), np.zeros(12), np.zeros(12, bool),
+                       np.zeros(12, bool), np.zeros(12), np.zeros(12), Boundary(-0.0123, 0.004, "", 12, 5),
+                       Boundary(float("nan"), float("nan"), "above", 12, 0), 1.41, (0.10, 0.25))
+    rows, header = csl_table({"rows": [r]})
+    assert len(header) == len(rows[0])
+    assert rows[0][:6] == ["0.25", "7 of 12", "0.9500", "0.0300", "0.8118", "-0.0123 (w 0.0040)"]
+    assert rows[0][7] == "beyond the sweep (above)" and rows[0][-1] == "10–25 %"
+
+
+def test_the_committed_end_states_give_the_chapter_one_row_per_s():
+    from liqdem.studies import critical_state_book
+    from liqdem.studies.sources import repo_root
+    v = critical_state_book.book_values(repo_root() / "book" / "data" / "beyond")
+    rows, header = v["table"]
+    assert [r[0] for r in rows][:4] == ["0.25", "0.4", "0.6", "1"] and len(header) == len(rows[0])
+    end = v["end"]
+    assert end.attrs["source"] == "liqdem.studies.critical_state" and end.sizes["case"] >= 48
+    usable = end["usable"].values == 1
+    assert (end["p_min_window"].values[usable] >= critical_state_book.P_FLOOR).all()
+    assert v["usable_case"] in ("exact", "mixed") and all(math.isfinite(r.csl.lam) for r in v["result"]["rows"])
