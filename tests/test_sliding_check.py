@@ -150,14 +150,19 @@ def test_the_stored_rolling_moment_is_at_the_cap_of_the_last_force_evaluation():
     assert mr == pytest.approx(0.12 * math.sqrt(R / 2 * delta) * fn, rel=1e-12)
 
 
-@pytest.mark.xfail(strict=True, reason="measure.limit_status (src/liqdem/measure.py:118) takes the overlap of the "
-                   "rolling lever from the branch at the positions after the last particle update, while F_n and M_r "
-                   "are those of the last force evaluation: a capped spring reads 0.9975 of its limit here and is "
-                   "not counted (rolling_yield_fraction low where δ changes fast, i.e. at low p'); the sliding "
-                   "criterion does not use the branch and is not affected")
 def test_the_measured_rolling_limit_agrees_with_the_kernel_when_the_overlap_changes():
+    """measure.limit_status takes the lever's δ from F_n (the last force evaluation's, as the kernel's cap), not
+    from the branch at the positions after the particle update: the capped spring counts, at the cap to
+    rounding.  Taken from the branch, the spring here reads 0.9975 of its limit and is missed."""
+    from liqdem.kernels.contact_law import hertz_overlap
+    from .helpers import R
     sim, mat, t, c = _rolling_at_cap_while_the_overlap_grows()
-    assert bool(c["status"][0] & 2) == bool(t.rolling_at_limit[0])
+    assert t.rolling_at_limit[0] and bool(c["status"][0] & 2)
+    fn, mr, rstar = c["fn"][0], np.linalg.norm(c["mr"][0]), R / 2
+    then = hertz_overlap(mat.effective_modulus, rstar, fn)   # δ of the last force evaluation
+    assert mr / (0.12 * math.sqrt(rstar * then) * fn) == pytest.approx(1.0, abs=1e-14)
+    now = 2 * R - np.linalg.norm(c["branch"][0])          # δ at the positions after the update: larger
+    assert mr / (0.12 * math.sqrt(rstar * now) * fn) < 1.0 - 1e-3
 
 
 # ----------------------------------------------------------------------------- the chapter's section (sliding_book)

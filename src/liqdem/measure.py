@@ -104,18 +104,24 @@ AT_LIMIT_TOLERANCE = 1e-3
 
 def limit_status(sim, c) -> np.ndarray:
     """Status bits (int8) of the contacts ``c`` from the stored state: bit 0 sliding, bit 1 rolling at its
-    limit, by :data:`AT_LIMIT_TOLERANCE` (see the book's model chapter, *Contact law*)."""
-    from .kernels.contact_law import law_coefficients, rolling_lever
+    limit, by :data:`AT_LIMIT_TOLERANCE` (see the book's model chapter, *Contact law*).
+
+    F_n, F_s and M_r are those of the last force evaluation, and so is the overlap δ of the rolling lever
+    L_r(δ): it is taken from F_n (:func:`~liqdem.kernels.contact_law.hertz_overlap`), as the kernel capped M_r
+    with it, not from the branch ``c["branch"]``, which is at the positions of the particle update after
+    that evaluation (where δ changes fast, at low p', a capped spring would read below its limit by more
+    than ε)."""
+    from .kernels.contact_law import hertz_overlap, law_coefficients, rolling_lever
     fn = c["fn"]
     k = 1.0 - AT_LIMIT_TOLERANCE
     mat = sim.material
     slide = np.linalg.norm(c["ft"], axis=1) >= k * mat.friction * fn
     status = slide.astype(np.int8)
     cp = sim.contact_params
-    if cp.jn > 0.0:
+    if cp.jn > 0.0 and fn.size > 0:
         ri, rj = sim.radius[c["i"]], sim.radius[c["j"]]
         rstar = ri * rj / (ri + rj)
-        delta = np.clip(ri + rj - np.linalg.norm(c["branch"], axis=1), 0.0, None)
+        delta = hertz_overlap(cp.estar, rstar, fn)
         lev = law_coefficients(cp)[6:]
         lever = rolling_lever(*lev, np.sqrt(rstar * delta), rstar, delta)
         roll = np.linalg.norm(c["mr"], axis=1) >= k * lever * fn

@@ -26,6 +26,18 @@ def test_hertz_normal_force_matches_formula(rel, r2):
     assert abs(t.force_on_i[0, 1]) + abs(t.force_on_i[0, 2]) == 0.0
 
 
+@pytest.mark.parametrize("r2", [R, 0.8 * R])
+@pytest.mark.parametrize("rel", [1e-4, 1e-3, 6e-3, 2e-2])
+def test_the_overlap_from_the_normal_force_is_the_kernels(rel, r2):
+    """contact_law.hertz_overlap inverts the law's F_n (what measure.limit_status takes the rolling lever's δ from)."""
+    from liqdem.kernels.contact_law import hertz_overlap
+    from liqdem.measure import contact_arrays
+    sim = two_spheres(rel * R, r2=r2)
+    c = contact_arrays(sim)                      # a force evaluation at these positions: δ from the branch is its own
+    delta = R + r2 - np.linalg.norm(c["branch"][0])
+    assert hertz_overlap(sim.contact_params.estar, R * r2 / (R + r2), c["fn"][0]) == pytest.approx(delta, rel=1e-13)
+
+
 def test_separated_spheres_feel_nothing():
     sim = two_spheres(-0.01 * R)          # a gap inside the skin: listed but not touching
     t = sim.pair_table()

@@ -76,6 +76,15 @@ def rolling_lever(lev_a, lev_r, lev_l, lev_d, a, rstar, delta):
     return lev_a * a + lev_r * rstar + lev_l + lev_d * delta
 
 
+@njit(cache=True, inline="always", error_model="numpy")
+def hertz_overlap(estar, rstar, fn):
+    """The overlap δ (m) of a contact from its normal force ``fn`` (N) > 0: the normal law of :func:`pair_law`,
+    F_n = (4/3)·E*·√R*·δ^{3/2}, inverted (``estar`` E*, Pa; ``rstar`` R*, m; scalars or arrays alike).  It gives
+    the δ that force evaluation used, to a few ulp, without the positions it was made at: the particle update
+    that follows it moves the branch, not F_n (used by :func:`liqdem.measure.limit_status`)."""
+    return (3.0 * fn / (4.0 * estar * np.sqrt(rstar))) ** (2.0 / 3.0)
+
+
 @njit(cache=True, inline="always", fastmath=FAST, error_model="numpy")
 def stiffest_mode(estar, a, ks, kr, ms, ii, ij, li, lj):
     """ω² (s-2) of the stiffest mode of a contact: normal 2E*a·Σ1/m, tangential with rotation, rolling.
