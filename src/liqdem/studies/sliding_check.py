@@ -131,21 +131,17 @@ def read_pack(path=PACK):
 
 
 def rolling_limit_check(sim, c) -> dict:
-    """The rolling-limit fraction three ways for the contacts ``c`` (measure.contact_arrays) of ``sim`` (1):
+    """The rolling-limit fraction two more ways for the contacts ``c`` (measure.contact_arrays) of ``sim`` (1):
     the kernel's flag (status bit 1: the trial moment of the last step above its cap), and |M_r| ≥ (1 − 1e-3)·L_r·F_n
-    with the lever's overlap δ taken from F_n by Hertz (δ of the last force evaluation, as the kernel's cap) —
-    against measure.limit_status, which takes δ from the current branch (``rolling_limit_fraction``)."""
-    from ..kernels.contact_law import law_coefficients, rolling_lever
-    cp = sim.contact_params
-    if cp.jn <= 0.0 or c["fn"].size == 0:
+    with the lever's overlap δ taken from F_n by Hertz (δ of the last force evaluation, as the kernel's cap).  The
+    latter is measure.limit_status's bit 1 since issue 32 fixed it, so it equals the measured
+    ``rolling_limit_fraction``; in a file made before the fix, the measured fraction took δ from the current branch
+    (the positions after the last update) and the two differ."""
+    from ..measure import limit_status
+    if sim.contact_params.jn <= 0.0 or c["fn"].size == 0:
         return dict(rolling_kernel_flag_fraction=0.0, rolling_limit_fraction_fn_overlap=0.0)
-    ri, rj, fn = sim.radius[c["i"]], sim.radius[c["j"]], c["fn"]
-    rstar = ri * rj / (ri + rj)
-    delta = (3.0 * fn / (4.0 * sim.material.effective_modulus * np.sqrt(rstar))) ** (2.0 / 3.0)
-    lever = rolling_lever(*law_coefficients(cp)[6:], np.sqrt(rstar * delta), rstar, delta)
-    at = np.linalg.norm(c["mr"], axis=1) >= (1.0 - 1e-3) * lever * fn
     return dict(rolling_kernel_flag_fraction=float(np.mean((sim.scratch.pst[c["pair"]] & 2) != 0)),
-                rolling_limit_fraction_fn_overlap=float(np.mean(at)))
+                rolling_limit_fraction_fn_overlap=float(np.mean((limit_status(sim, c) & 2) != 0)))
 
 
 def liqdem_case(case: Case = Case(), pack=PACK) -> list[dict]:
