@@ -49,6 +49,19 @@ def test_the_scorecard_marks_every_outcome_with_its_scope():
     assert 'data-claim="UC3-static-liquefaction" data-scope="quick" data-verdict="reproduced"' in rows[0][2]
 
 
+def test_a_chapter_s_claim_verdicts_are_the_scorecard_s_and_its_marks_carry_their_scope():
+    ens = status_tables.load_ensembles(BEYOND)
+    got = status_tables.claim_verdicts([_result("UC3-static-liquefaction", "partly")], ens)
+    assert got["build"] == {"UC3-static-liquefaction": "partly"}
+    assert {c: got["paper"][c] for c in status_tables.at_paper_size(ens["paper"])["verdict"]} == \
+        status_tables.at_paper_size(ens["paper"])["verdict"]  # the one rule of every page
+    m = status_tables.claim_marks(got, ["UC1-no-liquefaction", "UC3-static-liquefaction"], "paper")
+    assert repr(m) == "UC1-no-liquefaction reproduced, UC3-static-liquefaction not reproduced"
+    assert 'data-scope="paper" data-verdict="not">UC3-static-liquefaction not reproduced<' in m._repr_html_()
+    assert repr(status_tables.claim_marks(got, ["UC1-no-liquefaction"], "build")) == "not run yet"
+    assert status_tables.claim_verdicts([], {"paper": None})["paper"] == {}
+
+
 def test_the_verification_note_says_what_the_outcome_rests_on():
     walled = _result("fn-tracks-p-over-Z", "reproduced", pearson_r={"UC1": 0.99, "UC3": 0.97}, walled_tests=["UC1", "UC3"])
     v = status_tables.verification(walled)

@@ -27,7 +27,7 @@ RATE_HEADER = ["seed", "e", "response, I = 1e-3", "smallest p′ (kPa)", "respon
 
 def headline(hist: dict, ens: dict) -> dict:
     """The summary box's numbers: ``u_scale``; ``u_build``, each test's response letter and e of this
-    build ("UC1 D (e = 0.786), …") and ``u_match_build``, how many of the three are the paper's; per
+    build ("UC1 D (e = 0.786), …") and ``u_match_build``, how many of the ``u_n_tests`` (3) are the paper's; per
     ensemble ``name`` of ``ens`` ({"quick": Dataset or None, "paper": …}) ``u_<name>``, the letters per
     seed ("UC1 DDD, … (3 seeds)", "not run yet" without the file) and ``u_match_<name>`` ("k of n (test,
     seed) cases", "–")."""
@@ -35,7 +35,7 @@ def headline(hist: dict, ens: dict) -> dict:
     out = {"u_scale": Plain(hist["UC1"].attrs["scale"]),
            "u_build": Plain(", ".join(f"{t} {LETTER[r]} (e = {float(hist[t].attrs['void_ratio_before_shear']):.3f})"
                                       for t, r in build.items())),
-           "u_match_build": sum(build[t] == PAPER_RESPONSE[t] for t in build)}
+           "u_match_build": sum(build[t] == PAPER_RESPONSE[t] for t in build), "u_n_tests": len(build)}
     for name, ds in ens.items():
         resp = responses(ds)
         ok = [x == PAPER_RESPONSE[t] for t, v in resp.items() for x in v if x is not None]
@@ -44,6 +44,19 @@ def headline(hist: dict, ens: dict) -> dict:
         out[f"u_{name}"] = Plain(f"{words} ({n_seeds} seeds)" if resp else "not run yet")
         out[f"u_match_{name}"] = Plain(f"{sum(ok)} of {len(ok)} (test, seed) cases" if ok else "–")
     return out
+
+
+RESPONSE_CLAIMS = ("UC1-no-liquefaction", "UC2-quasi-steady-state", "UC3-static-liquefaction")
+"""The claims on the three responses, in the box's order."""
+
+
+def verdict_marks(results, ens: dict) -> dict:
+    """The box's verdicts on :data:`RESPONSE_CLAIMS` as verdict marks, by the scorecard's rule
+    (:func:`status_tables.claim_verdicts` of ``results``, this build's claim results, and ``ens``):
+    ``u_claims_build`` and ``u_claims_<name>`` per ensemble ("not run yet" where it decides none)."""
+    from .status_tables import claim_marks, claim_verdicts
+    got = claim_verdicts(results, ens)
+    return {f"u_claims_{scope}": claim_marks(got, RESPONSE_CLAIMS, scope) for scope in ("build", *ens)}
 
 
 def states(hist: dict) -> tuple[list[list[str]], dict]:

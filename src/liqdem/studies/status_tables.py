@@ -57,6 +57,25 @@ def verdict_marks(verdict: dict, key: str, scope: str = "paper") -> verdicts.Mar
     return verdicts.Marks([verdicts.Mark(c, scope, verdict["verdict"][c]) for c in verdict[key]])
 
 
+def claim_verdicts(results, ens: dict) -> dict[str, dict[str, str]]:
+    """{scope: {claim: outcome}} by the scorecard's rule (:func:`scorecard`): ``"build"`` the outcomes of
+    ``results`` (this build's claim results, any subset), and per ensemble of ``ens`` ({"quick": Dataset or
+    None, "paper": …}) :func:`verdicts.ensemble` of its :func:`outcomes.column` (the claims it decides)."""
+    out = {"build": {r.claim_id: r.outcome for r in results}}
+    for scope, ds in ens.items():
+        col = outcomes.column(ds)
+        out[scope] = {c: v for c, e in col.items() if (v := verdicts.ensemble(e)) is not None}
+    return out
+
+
+def claim_marks(got: dict, claim_ids, scope: str, empty: str = "not run yet") -> verdicts.Marks:
+    """The claims ``claim_ids`` that :func:`claim_verdicts` (``got``) decides at ``scope``, as verdict marks
+    'claim verdict in words' ('UC3-static-liquefaction not reproduced'); ``empty`` where it decides none."""
+    have = got.get(scope, {})
+    return verdicts.Marks([verdicts.Mark(c, scope, have[c], f"{c} {verdicts.WORDS[have[c]]}")
+                           for c in claim_ids if c in have], empty=empty)
+
+
 def scorecard(results, quick: xr.Dataset | None, paper: xr.Dataset | None) -> list[list[str]]:
     """The rows of :func:`outcomes.headline` (HTML, for ``html_table(..., escape=False)``), each outcome a
     verdict mark: this build's (scope ``build``) and each ensemble's by :func:`verdicts.ensemble` (scopes
