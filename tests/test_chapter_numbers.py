@@ -12,7 +12,7 @@ import xarray as xr
 from liqdem import claims
 from liqdem.claims.responses import LETTER, PAPER_RESPONSE, classify
 from liqdem.paper import LIQUEFACTION_CYCLE
-from liqdem.studies import cyclic, micromechanics as micro, monotonic, outcomes, specimen
+from liqdem.studies import cyclic, micromechanics as micro, monotonic, outcomes, specimen, verdicts
 from liqdem.studies.sources import load_beyond
 
 PAPER = load_beyond("paper_size_default.nc")
@@ -29,13 +29,26 @@ def hist():
 def test_monotonic_headline_counts_the_paper_responses(hist):
     v = monotonic.headline(hist, {"paper": PAPER, "quick": None})
     build = {t: classify(hist[t]) for t in ("UC1", "UC2", "UC3")}
-    assert v["u_match_build"] == sum(build[t] == PAPER_RESPONSE[t] for t in build)
+    assert v["u_match_build"] == sum(build[t] == PAPER_RESPONSE[t] for t in build) and v["u_n_tests"] == 3
     assert repr(v["u_build"]).startswith(f"UC1 {LETTER[build['UC1']]} (e = ")
     resp = outcomes.responses(PAPER)
     ok = sum(x == PAPER_RESPONSE[t] for t, xs in resp.items() for x in xs)
     assert repr(v["u_match_paper"]) == f"{ok} of 9 (test, seed) cases"
     assert repr(v["u_paper"]).endswith("(3 seeds)") and repr(v["u_quick"]) == "not run yet"
     assert repr(v["u_match_quick"]) == "–"
+
+
+def test_the_undrained_box_marks_the_response_claims_by_the_scorecard_s_rule(hist):
+    from liqdem.studies import status_tables
+    results = claims.evaluate(hist, topic="monotonic")
+    v = monotonic.verdict_marks(results, {"paper": PAPER, "quick": None})
+    at_paper = status_tables.at_paper_size(PAPER)["verdict"]
+    assert repr(v["u_claims_paper"]) == ", ".join(f"{c} {verdicts.WORDS[at_paper[c]]}" for c in monotonic.RESPONSE_CLAIMS)
+    assert v["u_claims_paper"]._repr_html_().count('data-scope="paper"') == 3
+    build = {r.claim_id: r.outcome for r in results}
+    assert f'data-claim="UC1-no-liquefaction" data-scope="build" data-verdict="{verdicts.code(build["UC1-no-liquefaction"])}"' \
+        in v["u_claims_build"]._repr_html_()
+    assert repr(v["u_claims_quick"]) == "not run yet"
 
 
 def test_states_rows_follow_the_classifier(hist):
@@ -105,14 +118,39 @@ def _ens(n_l):
 
 def test_cyclic_headline_reads_the_paper_size_median_first():
     h = cyclic.headline(_cyclic(), {"quick": _ens([20, 21, 22]), "paper": _ens([8, np.nan, 11])})
-    assert h["where"] == "paper" and repr(h["values"]["c_median"]) == "9.5" and h["case"] == "reproduced"
+    assert h["where"] == "paper" and repr(h["values"]["c_median"]) == "9.5"
     assert repr(h["values"]["c_nl_paper"]) == "8 / – / 11 (median 9.5, 3 seeds)"
+    assert repr(h["values"]["c_in_band"]) == "2 of 3 seeds"  # 8 and 11 lie within 9 ± 2
     h = cyclic.headline(_cyclic(n_l=-1), {"quick": _ens([20, 21, 22]), "paper": None})
-    assert h["where"] == "quick" and h["case"] == "not reproduced" and repr(h["values"]["c_nl_build"]) == "none"
-    assert repr(h["values"]["c_nl_paper"]) == "not run yet"
-    assert cyclic.headline(_cyclic(), {"quick": None, "paper": None})["case"] == "none"
-    edge = cyclic.headline(_cyclic(), {"paper": _ens([LIQUEFACTION_CYCLE + cyclic.N_L_TOLERANCE])})
-    assert edge["case"] == "reproduced"
+    assert h["where"] == "quick" and repr(h["values"]["c_nl_build"]) == "none"
+    assert repr(h["values"]["c_nl_paper"]) == "not run yet" and repr(h["values"]["c_in_band"]) == "0 of 3 seeds"
+    assert repr(cyclic.headline(_cyclic(), {"quick": None, "paper": None})["values"]["c_in_band"]) == "–"
+
+
+def test_the_cyclic_verdicts_are_the_scorecard_s_and_the_da_part_follows_its_threshold():
+    from liqdem.studies import status_tables
+    got = {"paper": {cyclic.NINTH: "not reproduced", cyclic.DA_CLAIM: "partly"}, "build": {cyclic.DA_CLAIM: "partly"}}
+    h = cyclic.headline(_cyclic(), {"paper": _ens([17, 17, 17])})
+    m = cyclic.verdict(h, got)
+    assert repr(m) == "not reproduced at the paper's size: N_L within the paper's 9 ± 2 in 0 of 3 seeds, median 17"
+    assert 'data-claim="UC1-cyclic-ninth-cycle" data-scope="paper" data-verdict="not"' in m._repr_html_()
+    assert repr(cyclic.verdict(h, {})) == "–"
+    # the committed paper-size ensemble: liquefaction in every seed, the DA ratio below the threshold in every one
+    ens = {"paper": PAPER}
+    decided = {s: claims.get(cyclic.DA_CLAIM).decide(outcomes.histories(PAPER, s), None) for s in (1, 2, 3)}
+    build = decided[1]
+    got = status_tables.claim_verdicts([build], ens)
+    v = cyclic.da_jump(build, ens, got)
+    ratios = [decided[s].details["da_ratio"] for s in (1, 2, 3)]
+    assert repr(v["c_da_threshold"]) == f"{claims.DA_RATIO:g}" and repr(v["c_da_paper"]) == " / ".join(f"{r:.2f}" for r in ratios)
+    assert repr(v["c_da_paper_met"]) == f"{sum(r >= claims.DA_RATIO for r in ratios)} of 3 seeds"
+    assert repr(v["c_liq_paper"]) == "3 of 3 seeds"
+    assert repr(v["c_da_build_met"]) == ("met" if ratios[0] >= claims.DA_RATIO else "not met")
+    # below the threshold the DA part is not met; the claim stays partly only because liquefaction is reached
+    assert all(r < claims.DA_RATIO for r in ratios) and build.outcome == "partly" and "not met)" in build.our_result
+    assert repr(v["c_da_verdict_paper"]) == "partly reproduced" == repr(v["c_da_verdict_build"])
+    assert 'data-scope="paper" data-verdict="partly"' in v["c_da_verdict_paper"]._repr_html_()
+    assert repr(cyclic.da_jump(build, {"quick": None}, {})["c_da_quick"]) == "not run yet"
 
 
 def test_micromechanics_numbers():

@@ -61,3 +61,13 @@ def test_the_monotonic_rate_check_pairs_seeds_and_counts_the_shift_of_flow():
     tol = np.sqrt(0.9 * 0.1 * (1 / 5 + 1 / 5))      # pooled fraction 9 of 10
     assert v["same"] == 4 and np.isclose(v["shift"], 0.2) and np.isclose(v["tolerance"], tol) and not v["within"]
     assert rate_check.monotonic_pairs(ds, None) == [] and rate_check.monotonic_verdict([]) is None
+
+
+def test_the_chapter_s_words_on_the_rate_check_come_from_the_committed_files_and_the_spec():
+    from pathlib import Path
+    beyond = Path(__file__).resolve().parents[1] / "book" / "data" / "beyond"
+    v = rate_check.book_values(beyond)
+    assert repr(v["rate_caps"]) == "1e-3 → 5e-4" and repr(v["rate_seeds"]) == "1–3"
+    p = rate_check.pairs(beyond)
+    assert [repr(v[k]) for k in ("rate_periodic", "rate_walls", "rate_default")] == [rate_check.verdict(x) for x in p]
+    assert repr(v["rate_walls"]).startswith("no initial liquefaction at either cap")  # the walled study row

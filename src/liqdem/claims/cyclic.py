@@ -93,7 +93,8 @@ def _liquefaction_text(f: dict) -> str:
         return f"no initial liquefaction within {f['max_cycles']} cycles (largest DA {pct(da.max() if da.size else 0)})"
     return (f"initial liquefaction in cycle {f['initial_liquefaction_cycle']} (limit {f['max_cycles']}; paper: 9th); "
             f"DA before it at most {pct(f['da_max_before']) if f['_n_before'] else 'n/a'}, from it on at least "
-            f"{pct(f['da_min_after']) if f['_n_after'] else 'n/a'} (ratio {f['da_ratio']:.3g}, needed ≥ {DA_RATIO:g})")
+            f"{pct(f['da_min_after']) if f['_n_after'] else 'n/a'} (ratio {f['da_ratio']:.3g}, needed ≥ {DA_RATIO:g}: "
+            f"{'met' if f['da_ratio'] >= DA_RATIO else 'not met'})")
 
 
 LIQUEFACTION = FunctionClaim(

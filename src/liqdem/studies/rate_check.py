@@ -103,6 +103,21 @@ INERTIAL = {"full": 1e-3, "half": 5e-4}
 """The monotonic inertial numbers of the paper-size rate check: the protocol's and half of it."""
 
 
+def book_values(beyond) -> dict:
+    """The cyclic chapter's words on the rate check, by glue name: ``rate_caps`` ("1e-3 → 5e-4": the cyclic
+    test's cap by default, :class:`~liqdem.protocols.undrained.CyclicConfig`, and the one of the default's
+    campaign spec ``book/campaigns/cyclic_rate_default.yaml``, beside ``beyond``'s folder ``data``),
+    ``rate_seeds`` ("1–3", :data:`SEEDS`) and :func:`verdict` of each configuration of :func:`pairs`:
+    ``rate_periodic`` and ``rate_walls`` (the study's rows), ``rate_default`` (the default)."""
+    from ..campaign.spec import load_spec
+    from ..protocols.undrained import CyclicConfig
+    from .tables import Plain, seed_span
+    half = load_spec(Path(beyond).parents[1] / "campaigns" / "cyclic_rate_default.yaml").overrides["cyclic_inertial_number"]
+    p, e = pairs(beyond), (lambda x: f"{x:.0e}".replace("e-0", "e-"))
+    return {"rate_caps": Plain(f"{e(CyclicConfig().inertial_number)} → {e(half)}"), "rate_seeds": Plain(seed_span(SEEDS)),
+            **{k: Plain(verdict(x)) for k, x in zip(("rate_periodic", "rate_walls", "rate_default"), p)}}
+
+
 def monotonic_pairs(full: xr.Dataset | None, half: xr.Dataset | None, test: str = "UC3") -> list[dict]:
     """Per seed in both compact files: ``seed``, ``e`` (before shear, 1), ``same_sample`` (both files'
     e equal: the same packing sheared at both rates), and for ``full`` and ``half``
