@@ -50,12 +50,29 @@ def test_headline_reads_the_build_and_the_paper_size_means():
     assert h["p_worst"] == pytest.approx(0.02) and repr(h["p_within"]) == "outside"
     close = vr.headline(SAMPLES, HIST, _ensemble({s: [t[s] + 0.005] * 2 for s in ("UC1", "UC2", "UC3")}))
     assert close["p_worst"] == pytest.approx(0.005) and repr(close["p_within"]) == "within"
+    assert repr(h["p_verdict"]) == "not met" and 'data-verdict="not"' in h["p_verdict"]._repr_html_()
+    assert repr(close["p_verdict"]) == "met" and 'data-claim="paper-void-ratios" data-scope="paper" data-verdict="reproduced"' \
+        in close["p_verdict"]._repr_html_()
+    assert repr(h["p_mu_paper"]) == " / ".join(f"{presets.MU_PREP[s]:g}" for s in ("UC1", "UC2", "UC3"))
+    assert repr(h["p_mu_used"]) == "–" and repr(h["p_e_interior"]) == "–" and repr(h["p_closest"]) == "–"
+    assert repr(vr.headline(SAMPLES, HIST, paper, {"a": 0.03, "b": 0.021})["p_closest"]) == "0.021"
+
+
+def test_the_box_states_the_calibrated_mu_prep_and_the_interior_of_the_committed_paper_size_ensemble():
+    paper = load_beyond("paper_size_default.nc")
+    h = vr.headline(SAMPLES, HIST, paper)
+    used = json.loads(paper.attrs["config_mu_prep"])
+    assert repr(h["p_mu_used"]) == " / ".join(f"{used[s][0]:g}" for s in ("UC1", "UC2", "UC3"))
+    inner = paper["void_ratio_interior_before_shear"]
+    assert repr(h["p_e_interior"]) == " / ".join(f"{float(inner.sel(test_all=s).mean()):.3f}" for s in ("UC1", "UC2", "UC3"))
+    assert repr(h["p_verdict"]) == "met" and repr(h["p_tol"]) == "0.01" and repr(h["p_e_target"]) == "0.745 / 0.783 / 0.792"
 
 
 def test_headline_without_all_three_samples_decides_nothing():
     for paper in (None, _ensemble({"UC1": [0.74, 0.75]})):
         h = vr.headline(SAMPLES, HIST, paper)
         assert repr(h["p_e_paper"]) == "–" and np.isnan(h["p_worst"]) and repr(h["p_within"]) == "–"
+        assert repr(h["p_verdict"]) == "–"
 
 
 def test_stage_rows_and_reached(monkeypatch):

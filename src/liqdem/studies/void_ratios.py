@@ -28,23 +28,47 @@ E_TOL = 0.01
 """How close the paper-size seed means must come to the paper's void ratios (the brief's ±0.01)."""
 
 
-def headline(samples: dict, hist: dict, paper) -> dict:
+VOID_RATIO_CLAIM = "paper-void-ratios"
+"""The verdict mark's claim of the preparation's box: the paper's three void ratios at its size (no claim of
+:mod:`liqdem.claims`, whose claims are on the tests; a mark so that no other page can state it otherwise)."""
+
+
+def headline(samples: dict, hist: dict, paper, closest: dict | None = None) -> dict:
     """The numbers of the chapter's summary box, by glue name: ``p_scale`` and ``p_n`` (scale and particles
-    of the build), ``p_e_build`` (its void ratios, "e1 / e2 / e3"), ``p_e_paper`` (seed means of the
-    paper-size ensemble ``paper``, "–" unless all three samples are in it), ``p_n_seeds`` (seeds per
-    sample), ``p_worst`` (largest |seed mean − paper's e|, a float) and ``p_within`` ("within" / "outside" the
-    ±:data:`E_TOL` asked; "–" without the ensemble)."""
+    of the build), ``p_e_build`` (its void ratios, "e1 / e2 / e3"), ``p_e_target`` (the paper's), ``p_e_paper`` (seed means of the
+    paper-size ensemble ``paper``, "–" unless all three samples are in it) and ``p_e_interior`` (of its
+    interior e, "–" where it has none), ``p_n_seeds`` (seeds per sample), ``p_worst`` (largest |seed mean −
+    paper's e|, a float) and ``p_within`` ("within" / "outside" the ±:data:`E_TOL` asked, ``p_tol``; "–"
+    without the ensemble); ``p_verdict``, that verdict as a mark of :data:`VOID_RATIO_CLAIM` at the paper's
+    size ("met" / "not met"; plain "–" without the ensemble); ``p_mu_paper`` (the paper's μ_prep) and
+    ``p_mu_used`` (the ensemble's, from its ``config_mu_prep``, "–" where not recorded); ``p_closest``, the
+    closest the rows prepared with the paper's μ_prep come to its three void ratios (the smallest value of
+    ``closest``, :func:`paper_size_tables.calibrated_phi0`; "–" without)."""
+    from .verdicts import Mark
     e_build = {s: float(samples[s].attrs["void_ratio"]) for s in samples}
     pe = sample_void_ratios(paper) if paper is not None else {}
+    used = json.loads(paper.attrs.get("config_mu_prep", "{}")) if paper is not None else {}
     out = {"p_scale": Plain(hist["UC1"].attrs["scale"]), "p_n": int(samples["UC1"].attrs["n_particles"]),
            "p_e_build": Plain(" / ".join(f"{e_build[s]:.3f}" for s in MONOTONIC)),
-           "p_e_paper": Plain("–"), "p_n_seeds": Plain("–"), "p_worst": float("nan"), "p_within": Plain("–")}
+           "p_e_target": Plain(" / ".join(f"{presets.TARGET_VOID_RATIO[s]:.3f}" for s in MONOTONIC)),
+           "p_e_paper": Plain("–"), "p_e_interior": Plain("–"), "p_n_seeds": Plain("–"), "p_worst": float("nan"),
+           "p_within": Plain("–"), "p_verdict": Plain("–"), "p_tol": Plain(f"{E_TOL:g}"),
+           "p_mu_paper": Plain(" / ".join(f"{presets.MU_PREP[s]:g}" for s in MONOTONIC)),
+           "p_mu_used": Plain(" / ".join(" or ".join(f"{m:g}" for m in used[s]) for s in MONOTONIC)
+                              if all(used.get(s) for s in MONOTONIC) else "–"),
+           "p_closest": Plain(f"{min(closest.values()):.3f}" if closest else "–")}
     if len(pe) == len(MONOTONIC):
         means = {s: float(np.mean(pe[s][1])) for s in MONOTONIC}
+        inner = {s: float(np.mean(pe[s][2])) for s in MONOTONIC}
         worst = max(abs(means[s] - presets.TARGET_VOID_RATIO[s]) for s in means)
+        ok = worst <= E_TOL
         out.update(p_e_paper=Plain(" / ".join(f"{means[s]:.3f}" for s in MONOTONIC)),
+                   p_e_interior=Plain(" / ".join(f"{inner[s]:.3f}" for s in MONOTONIC)
+                                      if all(np.isfinite(v) for v in inner.values()) else "–"),
                    p_n_seeds=Plain(" / ".join(map(str, sorted({len(pe[s][0]) for s in MONOTONIC})))),
-                   p_worst=worst, p_within=Plain("within" if worst <= E_TOL else "outside"))
+                   p_worst=worst, p_within=Plain("within" if ok else "outside"),
+                   p_verdict=Mark(VOID_RATIO_CLAIM, "paper", "reproduced" if ok else "not reproduced",
+                                  "met" if ok else "not met"))
     return out
 
 
