@@ -231,3 +231,17 @@ def test_the_claims_of_the_robustness_table_carry_the_file_s_verdict():
     first = rows[0][0]
     assert first.startswith('<span class="claim-verdict" data-claim="UC3-static-liquefaction" data-scope="quick"')
     assert first.endswith('data-verdict="reproduced">UC3-static-liquefaction</span>')
+
+
+def test_the_chapter_s_protocol_numbers_come_from_the_code_and_the_files():
+    from liqdem.campaign.spec import load_spec
+    from liqdem.protocols.undrained import CyclicConfig, MonotonicConfig
+    beyond = Path(__file__).resolve().parents[1] / "book" / "data" / "beyond"
+    csr = xr.load_dataset(beyond / "csr.nc")
+    grid = load_spec(beyond.parents[1] / "campaigns" / "csr.yaml").grid["q_amp_kpa"]
+    v = robustness_tables.protocol_values(csr, grid)
+    assert repr(v["b_stop_p"]) == f"{MonotonicConfig().p_liquefied / 1e3:g}" == "1"
+    assert repr(v["b_ru_stop"]) == "0.95" == f"{CyclicConfig().ru_liquefied:g}" and repr(v["b_da_stop"]) == "5 %"
+    assert repr(v["b_q_borrowed"]) == "60"  # the robustness campaign's amplitude, not in csr.yaml's grid
+    assert repr(robustness_tables.protocol_values(csr, [q / 1e3 for q in csr["q_amp"].values])["b_q_borrowed"]) == "–"
+    assert repr(v["b_paper_nl"]) == "9" and repr(v["b_paper_resp"]) == "UC1 D, UC2 Q, UC3 F"

@@ -115,3 +115,23 @@ def mu_prep_gap(rob: xr.Dataset) -> float | None:
         return None
     mp = json.loads(rob.attrs["config_mu_prep"])
     return abs(mp["UC3"][0] - mp["UC2"][0])
+
+
+def protocol_values(csr: xr.Dataset, planned_kpa) -> dict:
+    """The protocol's and the paper's numbers the chapter 'Beyond the paper' quotes, by glue name:
+    ``b_stop_p`` (kPa: a monotonic test stops as liquefied below this p′) and ``b_ru_stop``, ``b_da_stop``
+    (the cyclic test's criteria of initial liquefaction, r_u and DA in %; the protocols' defaults, which
+    the campaigns keep); ``b_q_borrowed``, the amplitudes of ``csr`` (the resistance curve's file) that its
+    campaign's grid ``planned_kpa`` does not run (kPa: the robustness campaign's UC1-cyclic, "–" for none);
+    ``b_paper_nl``, the paper's cycle of initial liquefaction, and ``b_paper_resp``, its responses
+    ("UC1 D, UC2 Q, UC3 F")."""
+    from ..claims.responses import PAPER_RESPONSE
+    from ..paper import LIQUEFACTION_CYCLE
+    from ..protocols.undrained import CyclicConfig, MonotonicConfig
+    mono, cyc = MonotonicConfig(), CyclicConfig()
+    borrowed = [q / 1e3 for q in csr["q_amp"].values if q / 1e3 not in {float(x) for x in planned_kpa}]
+    return {"b_stop_p": Plain(f"{mono.p_liquefied / 1e3:g}"), "b_ru_stop": Plain(f"{cyc.ru_liquefied:g}"),
+            "b_da_stop": Plain(f"{100 * cyc.da_liquefied:g} %"),
+            "b_q_borrowed": Plain(", ".join(f"{q:g}" for q in borrowed) or "–"),
+            "b_paper_nl": Plain(str(LIQUEFACTION_CYCLE)),
+            "b_paper_resp": Plain(", ".join(f"{t} {LETTER[r]}" for t, r in PAPER_RESPONSE.items()))}
