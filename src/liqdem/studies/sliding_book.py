@@ -237,3 +237,18 @@ def pack_values(path) -> dict:
     n = head["porosity"][0]
     return dict(sc_pack_n=Plain(f"{head['N'][0]:.0f}"), sc_pack_e=Plain(f"{n / (1.0 - n):.3f}"),
                 sc_pack_p=Plain(f"{sum(head['stress_xx_yy_zz_Pa']) / 3e3:.0f}"))
+
+
+def verification(d: dict, pack_n) -> Plain:
+    """The model chapter's line on the comparison with YADE (its section *Verification*), in the words of
+    :func:`book_values`'s case: how far liqdem's fraction of sliding contacts on the shared case of
+    ``pack_n`` spheres lies from YADE's, against :data:`AGREE_POINTS`."""
+    r = book_values(d)
+    v = r["values"]
+    head = (f"the fraction of sliding contacts of a shared {pack_n}-sphere periodic packing, sheared at constant "
+            f"volume by liqdem and by YADE {v['sc_yade']} (the same Hertz–Mindlin law)")
+    if r["case"] == "differ":
+        return Plain(f"{head}: the two differ by up to {v['sc_max_diff']} points, more than the {v['sc_agree']} "
+                     "points allowed")
+    return Plain(f"{head}: the two agree within {v['sc_max_diff']} points (allowed: {v['sc_agree']}) at every strain, "
+                 f"tolerance and variant while p′ lasts, within {v['sc_roll_diff']} points with Table 1's rolling spring")
