@@ -88,7 +88,6 @@ MODULE_LINES = 400
 OVER_THE_LIMIT = {
     "schema.py": "the one validator of every file kind, driven by data_schema/schema.json",
     "cli.py": "every subcommand's options and help; the knobs' options come from liqdem.knobs",
-    "studies/ensemble.py": "the compact files of five campaigns: to be split per file",
 }
 """The modules allowed over :data:`MODULE_LINES`, each with its reason; a module that gets under the limit
 must leave the list (so the list cannot go stale)."""
