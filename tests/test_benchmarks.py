@@ -92,17 +92,21 @@ def test_tried_outcomes_set_the_run_at_0_3_beside_seed_1_of_the_size_check():
 
 def test_the_step_checks_on_the_committed_files():
     f = step_checks.load_all()
-    conv = step_checks.convergence(f["dt"])
+    words = {c: c for c in ("reference", "one-failed", "failed", "same", "differs", "incomplete")}
+    conv = step_checks.convergence(f["dt"], words)
     assert dt_check.REFERENCE not in conv["verdicts"] and len(conv["rows"]) == len(dt_check.rows(f["dt"]))
-    assert step_checks.convergence(None) == {"rows": None, "header": [], "verdicts": {}}
+    assert step_checks.convergence(None, words) == {"rows": None, "header": [], "verdicts": {}}
     assert step_checks.size_tables(None, f["size_new"]) == []
     tables_ = step_checks.size_tables(f["size_ref"], f["size_new"])
     assert len(tables_) == len(set(f["size_new"]["scale"].values) & set(f["size_ref"]["scale"].values))
-    rows, values = step_checks.pooled_uc3(f["size_ref"], f["size_new"], f["uc3"], f["dt"])
+    rows, values = step_checks.pooled_uc3(f["size_ref"], f["size_new"], f["uc3"], f["dt"], {True: "=", False: "≠"})
     pooled = dt_check.pooled_responses("UC3", [f["size_ref"], f["size_new"], f["uc3"], f["dt"]])
     for fr, got in pooled.items():
         flows = sum(v == "flows" for v in got.values())
         assert repr(values[f"uc3_flows_{fr:.1f}"]) == f"{flows} of {len(got)}"
     assert [r[-1] for r in rows if r[0] == f"{dt_check.REFERENCE:.1f}"] == [""]
-    assert step_checks.pooled_uc3(None, None, None, None) == (None, {})
+    within = {f"{r['dt_fraction']:.1f}": r["within"] for r in dt_check.count_shift(pooled, "flows")}
+    assert all(r[-1] == {True: "=", False: "≠"}[within[r[0]]] for r in rows if r[0] != f"{dt_check.REFERENCE:.1f}")
+    assert [r[-1] for r in conv["rows"]] == [dt_check.reading(c) for c in dt_check.compare(dt_check.rows(f["dt"]))]
+    assert step_checks.pooled_uc3(None, None, None, None, {}) == (None, {})
     assert isinstance(step_checks.failures(), list)

@@ -7,6 +7,9 @@ import xarray as xr
 from liqdem.studies import dt_check
 from liqdem.claims.responses import RESPONSES
 
+WORDS = {case: case + " {failed}" for case in ("reference", "one-failed", "failed", "same", "differs", "incomplete")}
+"""A chapter's words for :func:`dt_check.reading`'s cases: the case itself and the count of failed cases."""
+
 
 def _campaign(e3, e1, nl, resp, status=None):
     """A dt_convergence-like Dataset: per factor (0.2, 0.4) and seed (1-3) the given values."""
@@ -47,9 +50,11 @@ def test_a_factor_within_the_seed_scatter_is_safe_and_one_outside_is_not():
     # two seeds that no longer liquefy (N_L = -1): differs
     none = dt_check.compare(dt_check.rows(_campaign([ref_e3, ref_e3], [ref_e1, ref_e1], [ref_nl, [13, -1, -1]], [FLOWS, FLOWS])))
     assert none[1]["liquefied"] == 1 and none[1]["safe"] is False
-    table, header = dt_check.table(rows)
-    assert len(header) == len(table[0]) and table[0][-1] == "reference"
-    assert table[1][-1] == "same within the seed scatter" and table[1][6] == "14 13 13" and table[1][8] == "0.50"
+    assert [dt_check.reading(x) for x in c] == ["reference", "same"]
+    assert [dt_check.reading(x) for x in late + resp + none][1::2] == ["differs"] * 3
+    table, header = dt_check.table(rows, WORDS)
+    assert len(header) == len(table[0]) and table[0][-1] == "reference 0"
+    assert table[1][-1] == "same 0" and table[1][6] == "14 13 13" and table[1][8] == "0.50"
 
 
 def test_an_unfinished_factor_has_no_verdict_and_a_missing_reference_is_refused():
@@ -58,14 +63,15 @@ def test_an_unfinished_factor_has_no_verdict_and_a_missing_reference_is_refused(
     ds = _campaign([[0.78, 0.79, 0.80]] * 2, [[0.74, 0.75, 0.76]] * 2, [[15, 12, 13]] * 2, [FLOWS, FLOWS], st)
     c = dt_check.compare(dt_check.rows(ds))
     assert not c[1]["complete"] and c[1]["safe"] is None
-    assert dt_check.table(dt_check.rows(ds))[0][1][-1] == "not complete"
+    assert dt_check.reading(c[1]) == "incomplete" and dt_check.table(dt_check.rows(ds), WORDS)[0][1][-1] == "incomplete 0"
     with pytest.raises(ValueError, match="reference 0.3"):
         dt_check.compare(dt_check.rows(ds), reference=0.3)
     st[1, 1, 0, 1] = 1                                     # the second seed's cyclic test at 0.4 failed
     ds = _campaign([[0.78, 0.79, 0.80]] * 2, [[0.74, 0.75, 0.76]] * 2, [[15, 12, 13]] * 2, [FLOWS, FLOWS], st)
     c = dt_check.compare(dt_check.rows(ds))
     assert c[1]["failed"] == 1 and c[1]["safe"] is False
-    assert dt_check.table(dt_check.rows(ds))[0][1][-1] == "1 case failed"
+    assert dt_check.reading(c[1]) == "one-failed" and dt_check.table(dt_check.rows(ds), WORDS)[0][1][-1] == "one-failed 1"
+    assert dt_check.reading({**c[1], "failed": 2}) == "failed"
 
 
 def test_the_size_claim_table_counts_each_file_per_seed():
@@ -141,8 +147,8 @@ def test_two_files_with_different_seed_sets_are_judged_each_on_its_own_seeds():
     assert c[1]["complete"] and c[1]["safe"] is True                 # 0.1: every seed done, nothing moved
     assert not c[2]["complete"] and c[2]["safe"] is None             # 0.2: a cyclic seed not done yet
     assert np.isclose(c[2]["e_UC3"]["shift"], 0.002)                 # (0.81 - 0.80) / 5
-    table, _ = dt_check.table(rows, reference=0.05)
-    assert table[0][0] == "0.05" and table[0][-1] == "reference" and table[2][-1] == "not complete"
+    table, _ = dt_check.table(rows, WORDS, reference=0.05)
+    assert table[0][0] == "0.05" and table[0][-1] == "reference 0" and table[2][-1] == "incomplete 0"
     with pytest.raises(ValueError, match="test UC3 is in two of the files"):
         dt_check.rows(uc3, uc3)
 
@@ -154,10 +160,10 @@ def test_the_timed_check_compares_against_the_finest_step_and_counts_the_seeds_d
                     "void_ratio_before_shear")
     cyc = _one_test("UC1-cyclic", [1, 2, 3], [0.05, 0.1, 0.2],
                     [[0.78, 0.78, 0.78], [0.79, 0.79, 0.79], [0.77, 0.77, 0.77]], "void_ratio_before_shear")
-    t = step_checks.timed(uc3, cyc)
-    assert t["rows"][0][0] == "0.05" and t["rows"][0][-1] == "reference"
+    t = step_checks.timed(uc3, cyc, WORDS)
+    assert t["rows"][0][0] == "0.05" and t["rows"][0][-1] == "reference 0"
     assert t["values"]["timed_uc3_0.2"].text == "4 of 4" and t["values"]["timed_uc3_0.05"].text == "3 of 4"
     assert t["values"]["timed_cyclic_0.1"].text == "3 of 3"
     assert t["verdicts"] == [("0.1 against 0.05", None), ("0.2 against 0.05", None),   # seed 4 not done at 0.05
                              ("0.2 against 0.1", None)]                                 # nor at 0.1
-    assert step_checks.timed(None, cyc)["rows"] is None
+    assert step_checks.timed(None, cyc, WORDS)["rows"] is None

@@ -117,7 +117,7 @@ def test_csr_and_size_files(campaigns, tmp_path):
     pairs = rate_check.monotonic_pairs(xr.load_dataset(paths["paper_size_default"]),
                                        xr.load_dataset(paths["paper_size_default_rate"]))
     assert [r["seed"] for r in pairs] == [1] and pairs[0]["same_sample"]
-    assert rate_check.monotonic_verdict(pairs)["n"] == 1
+    assert rate_check.monotonic_shift(pairs)["n"] == 1
     for p in paths.values():
         assert p.stat().st_size < 2e6
         with xr.open_dataset(p) as d:

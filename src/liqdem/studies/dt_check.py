@@ -24,6 +24,7 @@ import numpy as np
 from ..campaign import done_values, liquefied_n_l
 from ..claims.responses import LETTER, RESPONSES, response_names
 from ..presets import STUDY_DT_FRACTION
+from .tables import say
 
 REFERENCE = STUDY_DT_FRACTION
 """The reference factor: the default (0.2), at which the committed campaign files were made."""
@@ -126,8 +127,19 @@ def compare(dt_rows: list[dict], reference: float = REFERENCE) -> list[dict]:
     return out
 
 
-def table(dt_rows: list[dict], reference: float = REFERENCE) -> tuple[list[list[str]], list[str]]:
-    """(rows, header) of the book's table: per factor the per-seed values and the verdict."""
+def reading(c: dict, reference: float = REFERENCE) -> str:
+    """What :func:`compare` found for one factor: ``"reference"``, ``"one-failed"`` / ``"failed"`` (one /
+    several of its cases failed: ``c["failed"]``), ``"same"`` (safe), ``"differs"`` or ``"incomplete"``."""
+    if np.isclose(c["dt_fraction"], reference):
+        return "reference"
+    if c["failed"]:
+        return "one-failed" if c["failed"] == 1 else "failed"
+    return {True: "same", False: "differs", None: "incomplete"}[c["safe"]]
+
+
+def table(dt_rows: list[dict], words: dict, reference: float = REFERENCE) -> tuple[list[list[str]], list[str]]:
+    """(rows, header) of the book's table: per factor the per-seed values and its :func:`reading` in the
+    chapter's ``words`` ({case: text, with a ``{failed}`` field for the count of failed cases})."""
     comp = {c["dt_fraction"]: c for c in compare(dt_rows, reference)}
 
     def seeds(v, fmt):
@@ -143,9 +155,7 @@ def table(dt_rows: list[dict], reference: float = REFERENCE) -> tuple[list[list[
     out = []
     for r in dt_rows:
         c = comp[r["dt_fraction"]]
-        verdict = ("reference" if np.isclose(r["dt_fraction"], reference) else
-                   f"{c['failed']} case{'s' if c['failed'] > 1 else ''} failed" if c["failed"] else
-                   {True: "same within the seed scatter", False: "differs", None: "not complete"}[c["safe"]])
+        verdict = say(words, reading(c, reference), failed=c["failed"]).text
         out.append([f"{r['dt_fraction']:g}", seeds(r["e_UC3"], "e"), shift(c, "e_UC3", "e"),
                     _letters(r["response_UC3"]),
                     seeds(r["e_UC1"], "e"), shift(c, "e_UC1", "e"), seeds(r["n_l"], "n"), shift(c, "n_l", "n"),

@@ -101,16 +101,16 @@ def rate(paper, half) -> dict:
     p′, kPa, signed)."""
     values = {"ps_seeds": Plain(seed_span(paper["seed"].values) if paper is not None else "– (not run yet)")}
     pairs = rate_check.monotonic_pairs(paper, half)
-    verdict = rate_check.monotonic_verdict(pairs)
-    if verdict is None:
+    shift = rate_check.monotonic_shift(pairs)
+    if shift is None:
         return {"rows": None, "case": "none", "values": values}
     rows = [[r["seed"], f"{r['e']:.4f}" + ("" if r["same_sample"] else " (another sample)"),
              LETTER[r["full"]["response"]], f"{r['full']['p_min'] / 1e3:.1f}", LETTER[r["half"]["response"]],
              f"{r['half']['p_min'] / 1e3:.1f}"] for r in pairs]
     dp = np.mean([r["half"]["p_min"] - r["full"]["p_min"] for r in pairs]) / 1e3
-    values.update(ps_same=verdict["same"], ps_n=verdict["n"], ps_count=verdict["count"],
-                  ps_shift=float(verdict["shift"]), ps_tol=float(verdict["tolerance"]), ps_dp=float(dp))
-    return {"rows": rows, "case": "rate-free" if verdict["within"] else "rate-dependent", "values": values}
+    values.update(ps_same=shift["same"], ps_n=shift["n"], ps_count=shift["count"],
+                  ps_shift=float(shift["shift"]), ps_tol=float(shift["tolerance"]), ps_dp=float(dp))
+    return {"rows": rows, "case": "rate-free" if shift["within"] else "rate-dependent", "values": values}
 
 
 def early_limits(hist: dict, var: str = "q", gamma: float = 0.10) -> float:

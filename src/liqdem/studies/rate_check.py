@@ -29,6 +29,7 @@ import xarray as xr
 
 from . import outcomes, study
 from .dt_check import count_shift
+from .tables import say
 from ..campaign import done_values
 
 SEEDS = (1, 2, 3)
@@ -69,30 +70,35 @@ def pairs(beyond) -> list[dict]:
     return out
 
 
-def verdict(p: dict) -> str:
-    """'same in 3 of 3 seeds', 'within one cycle in 3 of 3 seeds (shifts +1 0 0)', or what differs."""
+def reading(p: dict) -> tuple[str, dict]:
+    """What halving the cap did to one configuration of :func:`pairs`, over the seeds run at both caps:
+    (case, values).  The case is ``"not-run"`` (no seed at both caps), ``"no-liquefaction"`` (the same,
+    and no seed liquefies at either cap: the pair says nothing about the rate), ``"same"`` (the same N_L
+    in every seed), ``"within-one"`` (every seed liquefies at both caps and moves by at most one cycle) or
+    ``"differs"``; the values are ``n`` (seeds at both caps), ``same`` (seeds with the same N_L) and
+    ``shifts``, the change of N_L per seed, signed ("+1 +0 -4"; "→ none" where only the full cap
+    liquefies, "none →" where only the half, "0" where neither does)."""
     both = np.isfinite(p["full"]) & np.isfinite(p["half"])
     if not both.any():
-        return "not run yet"
+        return "not-run", {}
     f, h = p["full"][both], p["half"][both]
-    n = int(both.sum())
+    values = {"n": int(both.sum()), "same": int(np.sum(f == h)),
+              "shifts": " ".join(f"{int(b - a):+d}" if a > 0 and b > 0 else
+                                 ("→ none" if b <= 0 < a else "none →" if a <= 0 < b else "0") for a, b in zip(f, h))}
     if np.array_equal(f, h):
-        if np.all(f <= 0):
-            return f"no initial liquefaction at either cap in {n} of {n} seeds (says nothing about the rate)"
-        return f"same in {n} of {n} seeds"
+        return ("no-liquefaction" if np.all(f <= 0) else "same"), values
     liq = (f > 0) & (h > 0)
-    if liq.all() and np.all(np.abs(h - f) <= 1):
-        return f"within one cycle in {n} of {n} seeds (shifts " + " ".join(f"{int(x):+d}" for x in h - f) + ")"
-    return (f"differs: {int(np.sum(f == h))} of {n} seeds the same, shifts "
-            + " ".join(f"{int(b - a):+d}" if a > 0 and b > 0 else ("→ none" if b <= 0 < a else "none →" if a <= 0 < b else "0")
-                       for a, b in zip(f, h)))
+    return ("within-one" if liq.all() and np.all(np.abs(h - f) <= 1) else "differs"), values
 
 
-def table(beyond) -> tuple[list[list[str]], list[str]]:
-    """(rows, header) of the book's table: per configuration and seed, N_L at both caps, and the verdict."""
+def table(beyond, words: dict) -> tuple[list[list[str]], list[str]]:
+    """(rows, header) of the book's table: per configuration and seed, N_L at both caps, and the
+    configuration's :func:`reading` in the chapter's ``words`` ({case: text with ``{n}``, ``{same}``,
+    ``{shifts}`` fields}, :func:`liqdem.studies.tables.say`)."""
     rows = []
     for p in pairs(beyond):
-        v = verdict(p)
+        case, values = reading(p)
+        v = say(words, case, **values).text
         for k, s in enumerate(SEEDS):
             rows.append([p["label"] if k == 0 else "", s, study.fmt_cycle(p["full"][k]),
                          study.fmt_cycle(p["half"][k]), v if k == 0 else ""])
@@ -126,10 +132,10 @@ def monotonic_pairs(full: xr.Dataset | None, half: xr.Dataset | None, test: str 
     return out
 
 
-def monotonic_verdict(rows: list[dict], response: str = "flows") -> dict | None:
+def monotonic_shift(rows: list[dict], response: str = "flows") -> dict | None:
     """The count shift of ``response`` from I = 1e-3 to 5e-4 over the seeds of :func:`monotonic_pairs`
     (:func:`~liqdem.studies.dt_check.count_shift`'s dict for the half rate, keyed ``inertial_number``;
-    ``within`` the verdict), and ``same``, the number of seeds whose response did not change; None
+    ``within``: the shift is within its tolerance), and ``same``, the number of seeds whose response did not change; None
     without rows."""
     if not rows:
         return None

@@ -21,14 +21,15 @@ POOLED_HEADER = ["dt fraction", "seeds", "UC3 response per seed", "seeds that fl
                  "verdict"]
 
 
-def convergence(ds) -> dict:
-    """The three-seed check of ``dt_convergence.nc``: ``rows`` and ``header`` of its table and
+def convergence(ds, words: dict) -> dict:
+    """The three-seed check of ``dt_convergence.nc``: ``rows`` and ``header`` of its table (the readings in
+    the chapter's ``words``, :func:`.dt_check.table`) and
     ``verdicts`` {factor: True (the same within the seed scatter) / False / None (not complete)} for every
     factor but the reference; ``rows`` None and no verdicts without the file."""
     if ds is None:
         return {"rows": None, "header": [], "verdicts": {}}
     dt_rows = dt_check.rows(ds)
-    rows, header = dt_check.table(dt_rows)
+    rows, header = dt_check.table(dt_rows, words)
     verdicts = {c["dt_fraction"]: c["safe"] for c in dt_check.compare(dt_rows) if c["dt_fraction"] != dt_check.REFERENCE}
     return {"rows": rows, "header": header, "verdicts": verdicts}
 
@@ -49,9 +50,10 @@ def size_tables(size_ref, size_new) -> list[tuple[list, list]]:
             if sc in size_ref["scale"].values]
 
 
-def pooled_uc3(size_ref, size_new, uc3, dt) -> tuple[list[list[str]] | None, dict]:
-    """UC3's response pooled over ten seeds per factor: a row per factor (:data:`POOLED_HEADER`) and
-    ``uc3_flows_<f>`` ("k of n" seeds that flow) by factor; None and no values without a file."""
+def pooled_uc3(size_ref, size_new, uc3, dt, words: dict) -> tuple[list[list[str]] | None, dict]:
+    """UC3's response pooled over ten seeds per factor: a row per factor (:data:`POOLED_HEADER`; its verdict
+    the chapter's ``words`` for True, the shift within its tolerance, and False, beyond it; empty for the
+    reference) and ``uc3_flows_<f>`` ("k of n" seeds that flow) by factor; None and no values without a file."""
     if size_ref is None or size_new is None or uc3 is None:
         return None, {}
     # dt_convergence.nc holds seeds 1-3 of both factors again: pooled_responses checks they agree
@@ -62,7 +64,7 @@ def pooled_uc3(size_ref, size_new, uc3, dt) -> tuple[list[list[str]] | None, dic
         ref = f == dt_check.REFERENCE
         rows.append([f"{f:.1f}", seed_span(r["seeds"]), "".join(LETTER.get(pooled[f][s], "·") for s in r["seeds"]),
                      f"{r['count']} of {r['n']}", "reference" if ref else f"{r['shift']:+.2f} (tolerance {r['tolerance']:.2f})",
-                     "" if ref else ("the same" if r["within"] else "not the same")])
+                     "" if ref else words[r["within"]]])
         values[f"uc3_flows_{f:.1f}"] = Plain(f"{r['count']} of {r['n']}")
     return rows, values
 
@@ -79,16 +81,16 @@ at the factors 0.2, 0.1 and 0.05, each file with the seeds it has run so far."""
 FINEST = 0.05
 
 
-def timed(uc3, cyclic) -> dict:
+def timed(uc3, cyclic, words: dict) -> dict:
     """The step check of the timed preparation (``dt_timed_uc3.nc``, ``dt_timed_cyclic.nc``; None when
-    missing): ``rows``/``header`` of :func:`.dt_check.table` against the finest factor (:data:`FINEST`),
-    ``verdicts``, a list of (label such as "0.2 against 0.05", True / False / None) for each other factor
-    against it and for 0.2 against 0.1 (the rolling-scale plan's wording), and glue ``values``: the seeds done
-    per test and factor."""
+    missing): ``rows``/``header`` of :func:`.dt_check.table` (in the chapter's ``words``) against the finest
+    factor (:data:`FINEST`), ``verdicts``, a list of (label such as "0.2 against 0.05", True / False / None)
+    for each other factor against it and for 0.2 against 0.1 (the rolling-scale plan's wording), and glue
+    ``values``: the seeds done per test and factor."""
     if uc3 is None or cyclic is None:
         return {"rows": None, "header": [], "verdicts": [], "values": {}}
     rows = dt_check.rows(uc3, cyclic)
-    table, header = dt_check.table(rows, reference=FINEST)
+    table, header = dt_check.table(rows, words, reference=FINEST)
     verdicts = [(f"{c['dt_fraction']:g} against {FINEST:g}", c["safe"])
                 for c in dt_check.compare(rows, reference=FINEST) if c["dt_fraction"] != FINEST]
     verdicts.append(("0.2 against 0.1", next(c["safe"] for c in dt_check.compare(rows, reference=0.1)
