@@ -59,7 +59,7 @@ def test_a_file_that_records_no_configuration_is_stale():
     ds = xr.Dataset(attrs={"runs": 3, "compute_s": 7200.0, "source_commits": "abc"})
     (p,) = robustness_tables.provenance({"x": ds})
     assert (p["runs"], p["core_hours"], p["commits"]) == (3, 2.0, "abc")
-    assert "before the files recorded their configuration" in robustness_tables.stale({"x": ds})["x"]
+    assert robustness_tables.stale({"x": ds}) == {"x": [("unrecorded", None, None, None)]}
 
 
 def test_the_committed_robustness_file_gives_the_book_s_headline():

@@ -61,7 +61,7 @@ def test_robustness_file(campaigns, tmp_path):
     assert ensemble.default_mismatch(ds) is None
     old = ds.copy()
     old.attrs = {k: v for k, v in ds.attrs.items() if not k.startswith("config_")}
-    assert "before the files recorded" in ensemble.default_mismatch(old)
+    assert ensemble.default_mismatch(old) == [(ensemble.UNRECORDED, None, None, None)]
     # the samples' void ratios before shear, global and interior, as the runs' histories give them
     e = ensemble.sample_void_ratios(ds)
     assert list(e) == ["UC1", "UC2", "UC3"] and list(e["UC2"][0]) == [1, 2]
@@ -102,9 +102,10 @@ def test_csr_and_size_files(campaigns, tmp_path):
     assert ensemble.default_mismatch(size) is None     # (here the robustness runs replace size_ci's at ci)
     other = size.copy()
     other.attrs["config_mu_prep"] = json.dumps({"UC1": [0.15], "UC3": json.loads(size.attrs["config_mu_prep"])["UC3"]})
-    assert ensemble.default_mismatch(other).startswith("μ_prep of UC1 [0.15] (default ")
+    (mu,) = ensemble.default_mismatch(other)
+    assert mu[:3] == ("mu_prep", "UC1", [0.15]) and mu[3] == ensemble.default_config()[1]["UC1"]
     other.attrs["config_boundary"] = json.dumps(["periodic"])
-    assert "boundary ['periodic'] (default ['walls'])" in ensemble.default_mismatch(other)
+    assert ("boundary", None, ["periodic"], ["walls"]) in ensemble.default_mismatch(other)
     dt_ci = xr.load_dataset(paths["dt_convergence_size"])    # the size check's summary at another step
     assert set(dt_ci.data_vars) == set(ensemble.DT_SIZE_VARS) and dt_ci["claim_outcome"].dims == ("scale", "seed", "claim")
     assert np.isfinite(dt_ci["void_ratio_before_shear"].sel(size_test="UC1")).all()   # the one test it ran

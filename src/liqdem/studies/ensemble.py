@@ -31,8 +31,8 @@ from pathlib import Path
 from ..ncio import write_dataset
 from .ensemble_cases import (CLAIM_IDS, CURVE_VARS, MONOTONIC, OUTCOME_CODE, OUTCOME_SYMBOL,  # noqa: F401
                              case_files, gamma_grid, on_grid)
-from .ensemble_config import (CONFIG_ATTRS, CONFIG_BEFORE, default_config, default_mismatch,  # noqa: F401
-                              recorded_config)
+from .ensemble_config import (CONFIG_ATTRS, CONFIG_BEFORE, UNRECORDED, default_config,  # noqa: F401
+                              default_mismatch, recorded_config)
 from .ensemble_csr import csr_curve
 from .ensemble_robustness import CYCLIC_RECORDS, claim_table, robustness, sample_void_ratios, seeds_per_test  # noqa: F401
 from .ensemble_size import SIZE_CLAIMS, SIZE_TESTS, size_check  # noqa: F401

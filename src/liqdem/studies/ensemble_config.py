@@ -64,18 +64,26 @@ def recorded_config(ds: xr.Dataset, key: str) -> list | None:
     return json.loads(ds.attrs[name]) if name in ds.attrs else CONFIG_BEFORE.get(key)
 
 
-def default_mismatch(ds: xr.Dataset) -> str | None:
-    """Why the runs of a compact file are not today's default configuration (boundary, rolling law,
-    rearrangement, cloud and μ_prep of :func:`default_config`), or None if they are.  The time step is
-    not compared: the committed files keep theirs on purpose (:data:`liqdem.presets.STUDY_DT_FRACTION`)."""
+UNRECORDED = "unrecorded"
+"""The one difference :func:`default_mismatch` gives of a file made before the files recorded their
+configuration (an earlier default)."""
+
+
+def default_mismatch(ds: xr.Dataset) -> list[tuple] | None:
+    """How the runs of a compact file differ from today's default configuration (boundary, rolling law,
+    rearrangement, cloud and μ_prep of :func:`default_config`), or None if they do not: one
+    ``(setting, sample, got, default)`` per difference, ``got`` and ``default`` lists of values; ``sample``
+    is None but for ``"mu_prep"`` (one per sample that differs).  A file that does not record its
+    configuration gives ``[(UNRECORDED, None, None, None)]``.  The time step is not compared: the committed
+    files keep theirs on purpose (:data:`liqdem.presets.STUDY_DT_FRACTION`)."""
     if "config_boundary" not in ds.attrs:
-        return "it was made before the files recorded their configuration (an earlier default)"
+        return [(UNRECORDED, None, None, None)]
     settings, mu = default_config()
     why = []
     for k, want in settings.items():
         got = recorded_config(ds, k)
         if got is not None and got != want:
-            why.append(f"{k} {got} (default {want})")
+            why.append((k, None, got, want))
     got_mu = json.loads(ds.attrs["config_mu_prep"])
-    why += [f"μ_prep of {s} {v} (default {mu.get(s)})" for s, v in got_mu.items() if s in mu and v != mu[s]]
-    return "; ".join(why) or None
+    why += [("mu_prep", s, v, mu.get(s)) for s, v in got_mu.items() if s in mu and v != mu[s]]
+    return why or None

@@ -23,14 +23,14 @@ MONOTONIC = ("UC1", "UC2", "UC3")
 
 def provenance(files: dict[str, xr.Dataset]) -> list[dict]:
     """One dict per compact file of ``files`` ({name: Dataset}): ``name``, ``runs`` (int), ``core_hours``
-    (the runs' compute time, h), ``commits`` (the attribute as stored) and ``mismatch``, why the file is not
-    today's default configuration (:func:`~liqdem.studies.ensemble.default_mismatch`; None if it is)."""
+    (the runs' compute time, h), ``commits`` (the attribute as stored) and ``mismatch``, how the file differs
+    from today's default configuration (:func:`~liqdem.studies.ensemble.default_mismatch`; None if it does not)."""
     return [{"name": name, "runs": int(ds.attrs["runs"]), "core_hours": float(ds.attrs["compute_s"]) / 3600,
              "commits": ds.attrs["source_commits"], "mismatch": default_mismatch(ds)} for name, ds in files.items()]
 
 
-def stale(files: dict[str, xr.Dataset | None]) -> dict[str, str]:
-    """{name: why} of the files of ``files`` made with another configuration than today's default
+def stale(files: dict[str, xr.Dataset | None]) -> dict[str, list[tuple]]:
+    """{name: how it differs} of the files of ``files`` made with another configuration than today's default
     (:func:`~liqdem.studies.ensemble.default_mismatch`); a name without a file (None) is left out."""
     return {name: why for name, ds in files.items() if ds is not None and (why := default_mismatch(ds))}
 
