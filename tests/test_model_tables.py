@@ -48,16 +48,16 @@ def test_the_model_form_summary_names_the_closest_row_and_the_best_on_each_obser
     assert repr(v["mf_best"]) == "walls / contact_radius" and repr(v["mf_best_distance"]) == "0.020"
     assert repr(v["mf_nl_rows"]) == "periodic / length (2 of 3)"
     assert repr(v["mf_resp_rows"]) == "periodic / length (7 of 9), walls / overlap (7 of 9)"
-    assert repr(v["mf_best_default"]) == "it is today's default" and repr(v["mf_rows_total_words"]) == "six"
-    assert repr(v["mf_within"]) == "No row comes within ±0.01 of the paper's void ratios"   # no e_mean_for_distance
+    assert repr(v["mf_rows_total_words"]) == "six"
+    assert model_tables.default_and_near(rows) == {"best_is_default": True, "default": "walls / contact_radius",
+                                                   "near": [], "e_tol": 0.01}           # no e_mean_for_distance
+    assert model_tables.default_and_near([])["best_is_default"] is None
     none = model_tables.model_form_values([])
     assert repr(none["mf_best"]) == "none yet" and repr(none["mf_nl_rows"]) == "none"
-    other = model_tables.model_form_values([_row("periodic", "length", 0.01)])
-    assert repr(other["mf_best_default"]) == "today's default is walls / contact_radius, not this row"
+    assert model_tables.default_and_near([_row("periodic", "length", 0.01)])["best_is_default"] is False
     near = {**_row("walls", "length", 0.004), "e_mean_for_distance": {"UC1": 0.75, "UC2": 0.78, "UC3": 0.80}}
     far = {**_row("walls", "overlap", 0.004), "e_mean_for_distance": {"UC1": 0.75, "UC2": 0.78, "UC3": 0.81}}
-    assert repr(model_tables.model_form_values([near, far])["mf_within"]) == (
-        "walls / length comes within ±0.01 of the paper's void ratios")
+    assert model_tables.default_and_near([near, far])["near"] == ["walls / length"]
 
 
 def test_the_scatter_of_e_between_seeds_at_quick_scale_and_at_the_paper_s_size():
@@ -133,8 +133,6 @@ def test_no_reading_of_the_committed_maps_is_eligible_at_its_best_phi0(screen):
     rows, closest = paper_size_tables.calibrated_phi0(screen)
     assert len(rows) == 2 * len(screen.maps) and paper_size_tables.eligible(closest) == []
     assert f"{min(closest.values()):.3f}" == "0.020"
-    assert repr(paper_size_tables.eligibility(closest)).startswith("no row prepared with the paper's μ_prep is eligible")
-    assert repr(paper_size_tables.eligibility({("a", "G"): 0.005})).endswith("are eligible: a (G)")
     sv = paper_size_tables.screen_values(screen, [])
     assert repr(sv["ps_screen_seeds"]) == "three" and repr(sv["ps_screen_seedlist"]) == "1–3"
     assert sv["ps_max_cycles"] == 30 and repr(sv["ps_offset_seeds"]) == "1"
@@ -155,9 +153,10 @@ def test_stage_3_of_the_committed_files_keeps_the_default(screen):
     assert s3["pick_is_default"] and s3["only_eligible"] and s3["pick"][0]["phi0"] == 0.45
     pv = paper_size_tables.pick_values(s3)
     assert repr(pv["ps3_pick"]) == "contact_radius / ri_rj at φ0 0.45 (the default)"
-    assert repr(pv["ps3_why"]).startswith("neither of the two rows prepared with the paper's μ_prep is eligible")
-    assert "the default, whose μ_prep were calibrated to the paper's void ratios, is the only eligible row" in repr(pv["ps3_why"])
-    assert repr(paper_size_tables.pick_values({**s3, "pick": []})["ps3_pick"]) == "–"
+    assert {k: v for k, v in pv["why"].items() if k != "deviation"} == {
+        "others": 2, "eligible": 0, "e_tol": 0.01, "default_eligible": True, "only_eligible": True}
+    assert pv["why"]["deviation"] == s3["pick"][0]["deviation"] <= 0.01
+    assert paper_size_tables.pick_values({**s3, "pick": []}) == {"ps3_pick": paper_size_tables.Plain("–"), "why": None}
     assert s3["rows"][3][4] == "DDD DDD ···" and s3["rows"][3][6] == "pruned"     # UC3 pruned at the paper's size
     assert s3["rows"][-1][0].startswith("the default: ") and s3["rows"][-1][6] == "17, 17, 17"
     assert paper_size_tables.fmt_n_l(-1) == "> 30" and paper_size_tables.fmt_n_l(12.0) == "12"
@@ -166,6 +165,7 @@ def test_stage_3_of_the_committed_files_keeps_the_default(screen):
 def test_counts_are_words_up_to_ten():
     from liqdem.studies import tables
     assert [tables.number(n) for n in (0, 3, 10, 11)] == ["no", "three", "ten", "11"]
+    assert [tables.and_list(x) for x in ([], ["a"], ["a", "b"], [1, 2, 3])] == ["", "a", "a and b", "1, 2 and 3"]
 
 
 def test_the_rolling_limit_s_numbers_and_the_defaults_the_text_quotes():
@@ -177,12 +177,11 @@ def test_the_rolling_limit_s_numbers_and_the_defaults_the_text_quotes():
 
 
 def test_the_time_step_check_found_neither_larger_factor_the_same(tmp_path):
-    v = {k: repr(x) for k, x in model_tables.dt_tried(BEYOND).items()}
-    assert v == {"dt_tried": "0.3 and 0.4", "dt_found": "found neither the same"}
+    assert model_tables.dt_tried(BEYOND) == {"tried": ["0.3", "0.4"], "same": [], "case": "none-same"}
     # on dt_convergence.nc alone (no pooled UC3 seeds) 0.3 passes the three-seed rule
     (tmp_path / "dt_convergence.nc").write_bytes((BEYOND / "dt_convergence.nc").read_bytes())
-    assert repr(model_tables.dt_tried(tmp_path)["dt_found"]) == "found 0.3 the same within the seed scatter"
-    assert repr(model_tables.dt_tried(tmp_path / "none")["dt_found"]) == "has not run yet"
+    assert model_tables.dt_tried(tmp_path) == {"tried": ["0.3", "0.4"], "same": ["0.3"], "case": "some-same"}
+    assert model_tables.dt_tried(tmp_path / "none") == {"tried": [], "same": [], "case": "not-run"}
 
 
 def test_the_seeds_the_sentences_name_come_from_the_rows_and_the_records():

@@ -51,8 +51,8 @@ def model_form_values(study_rows: list[dict]) -> dict:
     ``mf_rows_total`` (boundaries × readings), ``mf_best`` and ``mf_best_distance`` (the :func:`study.closest`
     row and its distance, 'none yet' / '–' without one), ``mf_nl_rows`` and ``mf_resp_rows`` (the rows of
     :func:`study.best_on_n_l` and :func:`study.best_on_responses`, 'name (k of n)' listings),
-    ``mf_rows_total_words`` ('six'), ``mf_best_default`` (whether the closest row is today's default, a
-    clause) and ``mf_within`` (the rows whose every sample lies within ±0.01 of the paper's e, a clause)."""
+    and ``mf_rows_total_words`` ('six'); whether that row is today's default and which rows come near the
+    paper's e: :func:`default_and_near`."""
     done, complete = study.counts(study_rows)
     best = study.closest(study_rows)
     return {"mf_rows_done": done, "mf_rows_complete": complete,
@@ -61,26 +61,21 @@ def model_form_values(study_rows: list[dict]) -> dict:
             "mf_best": Plain("none yet" if best is None else study.name(best)),
             "mf_best_distance": Plain("–" if best is None else f"{best['distance']:.3f}"),
             "mf_nl_rows": _listing(study.best_on_n_l(study_rows), "n_l_within"),
-            "mf_resp_rows": _listing(study.best_on_responses(study_rows), "response_matches"),
-            "mf_best_default": Plain(_best_is_default(best)), "mf_within": Plain(_within(study_rows))}
+            "mf_resp_rows": _listing(study.best_on_responses(study_rows), "response_matches")}
 
 
-def _best_is_default(best: dict | None) -> str:
+def default_and_near(study_rows: list[dict]) -> dict:
+    """``best_is_default``: whether the :func:`study.closest` row is today's ``default`` (boundary / reading;
+    None without a closest row); ``near``: the rows whose every sample's seed-mean e (at the size its
+    distance is measured) lies within ``e_tol`` (the rule's tolerance) of the paper's."""
     from .. import presets
-    default = f"{presets.DEFAULT_BOUNDARY} / {presets.ROLLING_LEVER_ARM}"
-    if best is None:
-        return f"today's default is {default}"
-    return "it is today's default" if study.name(best) == default else f"today's default is {default}, not this row"
-
-
-def _within(study_rows: list[dict]) -> str:
-    """'No row comes' or 'walls / length comes' (… within ±E_TOL of the paper's void ratios): the rows whose
-    every sample's seed-mean e (at the size its distance is measured) lies within the rule's tolerance."""
     from .paper_size import E_TOL, PAPER_E
+    best = study.closest(study_rows)
+    default = f"{presets.DEFAULT_BOUNDARY} / {presets.ROLLING_LEVER_ARM}"
     near = [study.name(r) for r in study_rows if r.get("e_mean_for_distance")
             and all(abs(r["e_mean_for_distance"][s] - PAPER_E[s]) <= E_TOL for s in PAPER_E)]
-    return (("No row comes" if not near else ", ".join(near) + (" comes" if len(near) == 1 else " come"))
-            + f" within ±{E_TOL:g} of the paper's void ratios")
+    return {"best_is_default": None if best is None else study.name(best) == default, "default": default,
+            "near": near, "e_tol": E_TOL}
 
 
 def e_scatter(quick: xr.Dataset, paper: xr.Dataset | None) -> dict:
@@ -183,12 +178,13 @@ def dt_tried(beyond) -> dict:
     from the files of ``beyond``: a factor is the same as the default when :func:`dt_check.compare` finds it
     safe on ``dt_convergence.nc`` and, where the pooled UC3 seeds are there (``size.nc``,
     ``dt_convergence_size.nc``, ``dt_convergence_uc3.nc``), the fraction of seeds that flow does not move
-    beyond its tolerance (:func:`dt_check.count_shift`).  Returns ``dt_tried`` ('0.3 and 0.4') and
-    ``dt_found`` ('found neither the same', 'found 0.3 the same within the seed scatter', 'has not finished')."""
+    beyond its tolerance (:func:`dt_check.count_shift`).  Returns ``tried`` (the factors, as written:
+    ['0.3', '0.4']), ``same`` (those found the same) and ``case``: "not-run" (no dt_convergence.nc),
+    "unfinished" (a factor not complete), "none-same" or "some-same"."""
     from . import dt_check
     beyond = Path(beyond)
     if not (beyond / "dt_convergence.nc").exists():
-        return {"dt_tried": Plain("other factors"), "dt_found": Plain("has not run yet")}
+        return {"tried": [], "same": [], "case": "not-run"}
     dt = xr.load_dataset(beyond / "dt_convergence.nc")
     got = [c for c in dt_check.compare(dt_check.rows(dt)) if not np.isclose(c["dt_fraction"], dt_check.REFERENCE)]
     pool = [beyond / f for f in ("size.nc", "dt_convergence_size.nc", "dt_convergence_uc3.nc")]
@@ -198,15 +194,8 @@ def dt_tried(beyond) -> dict:
         flows = {r["dt_fraction"]: r["within"] for r in dt_check.count_shift(pooled, "flows")}
     same = {c["dt_fraction"]: None if c["safe"] is None else bool(c["safe"] and flows.get(c["dt_fraction"], True) is not False)
             for c in got}
-    tried = [f"{f:g}" for f in same]
-    names = (", ".join(tried[:-1]) + (" and " if len(tried) > 1 else "") + tried[-1]) if tried else "no other factor"
-    if None in same.values():
-        found = "has not finished"
-    elif not any(same.values()):
-        found = "found " + ("neither" if len(same) == 2 else "it not" if len(same) == 1 else "none") + " the same"
-    else:
-        found = "found " + " and ".join(f"{f:g}" for f, v in same.items() if v) + " the same within the seed scatter"
-    return {"dt_tried": Plain(names), "dt_found": Plain(found)}
+    case = "unfinished" if None in same.values() else "some-same" if any(same.values()) else "none-same"
+    return {"tried": [f"{f:g}" for f in same], "same": [f"{f:g}" for f, v in same.items() if v], "case": case}
 
 
 def seed_values(study_rows: list[dict], calibrations: dict, calibrated_rows: list[dict]) -> dict:

@@ -117,36 +117,23 @@ def eligible(closest: dict) -> list[tuple[str, str]]:
     return [k for k, v in closest.items() if v <= ps.E_TOL]
 
 
-def eligibility(closest: dict) -> Plain:
-    """The screen's verdict on eligibility (:func:`eligible`), as the chapter states it: the screened rows
-    are prepared with the paper's μ_prep, so none eligible leaves the default, calibrated, as it is."""
-    got = eligible(closest)
-    if not got:
-        return Plain("no row prepared with the paper's μ_prep is eligible, so by the rule's addendum the default "
-                     "stays the calibrated configuration")
-    return Plain("rows prepared with the paper's μ_prep are eligible: " + ", ".join(f"{a} ({d})" for a, d in got))
-
-
 def pick_values(s3: dict) -> dict:
     """The rule's pick among the rows run at the paper's size (:func:`stage3`): ``ps3_pick`` (the row,
-    '(the default)' where it is) and ``ps3_why``, why it is picked: how many of the rows prepared with the
-    paper's μ_prep are eligible, and whether the default (calibrated μ_prep) is the one eligible row."""
+    '(the default)' where it is; '–' before any row has run there) and ``why``, the numbers of why it is
+    picked (None before any row has run): ``others`` (the rows prepared with the paper's μ_prep),
+    ``eligible`` (how many of them are eligible: every sample's e within ``e_tol`` of the paper's between
+    the walls), ``default_eligible`` (the pick is the default, calibrated μ_prep, and eligible),
+    ``only_eligible`` and ``deviation`` (the pick's largest |Δe|)."""
     pick = s3["pick"]
     if not pick:
-        return {"ps3_pick": Plain("–"), "ps3_why": Plain("no row has run at the paper's size yet")}
+        return {"ps3_pick": Plain("–"), "why": None}
     first = pick[0]
     others = [r for r in pick if not (s3["pick_is_default"] and r is first)]
-    n_ok = sum(r["eligible"] for r in others)
-    who = ("neither" if len(others) == 2 else "none") if n_ok == 0 else book_number(n_ok)
-    why = (f"{who} of the {book_number(len(others))} rows prepared with the "
-           f"paper's μ_prep {'are' if n_ok > 1 else 'is'} eligible (every sample's e within ±{ps.E_TOL:g} of the paper's between the walls)")
-    if s3["pick_is_default"] and first["eligible"]:
-        why += (f", and the default, whose μ_prep were calibrated to the paper's void ratios, is "
-                + ("the only eligible row" if s3["only_eligible"] else "eligible")
-                + f" (largest |Δe| {first['deviation']:.3f})")
+    why = {"others": len(others), "eligible": sum(r["eligible"] for r in others), "e_tol": ps.E_TOL,
+           "default_eligible": bool(s3["pick_is_default"] and first["eligible"]),
+           "only_eligible": bool(s3["only_eligible"]), "deviation": float(first["deviation"])}
     return {"ps3_pick": Plain(f"{reading(first)} at φ0 {first['phi0']:.2f}"
-                              + (" (the default)" if s3["pick_is_default"] else "")),
-            "ps3_why": Plain(why)}
+                              + (" (the default)" if s3["pick_is_default"] else "")), "why": why}
 
 
 def ranking(sc: Screen) -> dict[str, list[dict]]:

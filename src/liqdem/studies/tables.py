@@ -44,6 +44,12 @@ def number(n: int) -> str:
     return WORDS[n] if 0 <= n < len(WORDS) else str(n)
 
 
+def and_list(items) -> str:
+    """Items as the chapters list them in prose: "a", "a and b", "a, b and c"; "" for none."""
+    items = [str(x) for x in items]
+    return ", ".join(items[:-1]) + " and " + items[-1] if len(items) > 1 else "".join(items)
+
+
 def say(templates: dict, case, **values) -> Plain:
     """The chapter's sentence for ``case`` out of its ``templates`` ({case: text with ``{name}`` fields}),
     filled with ``values``: the study decides the case, the chapter holds the words."""
