@@ -216,10 +216,9 @@ def test_the_seeds_each_file_ran_are_counted_from_the_file():
 def test_the_verdict_at_the_paper_s_size_rests_on_the_size_check_and_the_ensemble():
     size = xr.load_dataset(BEYOND / "size.nc")
     paper = xr.load_dataset(BEYOND / "paper_size_default.nc")
-    got = repr(size_tables.paper_evidence(size, paper))
-    assert got == ("the size check's run at the paper's size (seed 1; UC3 Q) and the default's paper-size ensemble, "
-                   "three seeds (1–3; UC3 QQQ)")
-    assert repr(size_tables.paper_evidence(size, None)).endswith("the default's paper-size ensemble has not been run yet")
+    assert size_tables.paper_evidence(size, paper) == {"own": {"n": 1, "seeds": "1", "uc3": "Q"},
+                                                       "ensemble": {"n": 3, "seeds": "1–3", "uc3": "QQQ"}}
+    assert size_tables.paper_evidence(size.sel(scale=["ci", "quick"]), None) == {"own": None, "ensemble": None}
 
 
 def test_the_claims_of_the_robustness_table_carry_the_file_s_verdict():

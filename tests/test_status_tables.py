@@ -53,11 +53,12 @@ def test_the_verification_note_says_what_the_outcome_rests_on():
     walled = _result("fn-tracks-p-over-Z", "reproduced", pearson_r={"UC1": 0.99, "UC3": 0.97}, walled_tests=["UC1", "UC3"])
     v = status_tables.verification(walled)
     assert v == {"r_min": 0.97, "identity_checked": False, "walled": ["UC1", "UC3"], "snapshots": 0}
-    note = repr(status_tables.verification_note([_result("UC1-force-trends", "reproduced"), walled]))
-    assert note.startswith("its ✔ on this build says only that") and "not checked on the walled files (UC1, UC3)" in note
-    periodic = _result("fn-tracks-p-over-Z", "reproduced", pearson_r={"UC1": 0.99}, identity_snapshots=12)
+    w = status_tables.verification_of([_result("UC1-force-trends", "reproduced"), walled])
+    assert w == {**v, "symbol": "✔", "r_floor": 0.97, "criterion": claims.CORRELATION_MIN}
+    periodic = _result("fn-tracks-p-over-Z", "reproduced", pearson_r={"UC1": 0.987654}, identity_snapshots=12)
     assert status_tables.verification(periodic)["identity_checked"]
-    assert "holds at 12 snapshots" in repr(status_tables.verification_note([periodic]))
+    p = status_tables.verification_of([periodic])
+    assert (p["identity_checked"], p["snapshots"], p["r_floor"]) == (True, 12, 0.9876)     # rounded down
     assert status_tables.verification(_result("UC1-force-trends", "reproduced")) is None
 
 

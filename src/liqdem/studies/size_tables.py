@@ -162,20 +162,18 @@ def paper_targets() -> dict:
     return {"paper_e_uc3": Plain(f"{PAPER_E['UC3']:.3f}"), "paper_e_gap_23": Plain(f"{PAPER_E['UC3'] - PAPER_E['UC2']:.3f}")}
 
 
-def paper_evidence(size: xr.Dataset, paper: xr.Dataset | None) -> Plain:
-    """What the size check's verdict at the paper's size rests on: the size check's own paper-scale seeds and
-    the default's paper-size ensemble ``paper`` (a compact ensemble file), with the loose sample's
-    response per seed in each."""
+def paper_evidence(size: xr.Dataset, paper: xr.Dataset | None) -> dict:
+    """What the size check's verdict at the paper's size rests on: ``own``, the size check's own
+    paper-scale runs, and ``ensemble``, the default's paper-size ensemble ``paper`` (a compact ensemble
+    file), each None where there is none, else ``n`` (seeds), ``seeds`` ('1–3') and ``uc3`` (the loose
+    sample's response letter per seed)."""
     from . import outcomes
-    sc = seed_counts(size)
+    own = ens = None
     if "paper" in size["scale"].values:
-        many = "s" if repr(sc["size_nseeds_paper"]) != "one seed" else ""
-        own = (f"the size check's run{many} at the paper's size (seed{many} {sc['size_seedlist_paper']!r}; UC3 "
-               f"{letters(size, 'UC3', 'paper') or '–'})")
-    else:
-        own = "no paper-scale run in the size check"
-    if paper is None:
-        return Plain(own + "; the default's paper-size ensemble has not been run yet")
-    uc3 = "".join(LETTER.get(x, "–") for x in outcomes.responses(paper)["UC3"])
-    return Plain(f"{own} and the default's paper-size ensemble, {seeds(paper.sizes['seed'])} "
-                 f"({seed_span(paper['seed'].values)}; UC3 {uc3})")
+        ran = np.isfinite(size["void_ratio_before_shear"].sel(scale="paper").values).any(axis=0)
+        got = [int(x) for x, ok in zip(size["seed"].values, ran) if ok]
+        own = {"n": len(got), "seeds": seed_span(got), "uc3": letters(size, "UC3", "paper")}
+    if paper is not None:
+        ens = {"n": int(paper.sizes["seed"]), "seeds": seed_span(paper["seed"].values),
+               "uc3": "".join(LETTER.get(x, "–") for x in outcomes.responses(paper)["UC3"])}
+    return {"own": own, "ensemble": ens}

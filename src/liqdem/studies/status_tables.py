@@ -88,19 +88,13 @@ def verification(result) -> dict | None:
             "walled": list(d.get("walled_tests", [])), "snapshots": d.get("identity_snapshots", 0)}
 
 
-def verification_note(results) -> Plain:
-    """The sentence of the status page on what the verification row's outcome rests on."""
+def verification_of(results) -> dict:
+    """What the status page says the verification row's outcome rests on: :func:`verification` of the
+    verification claim among ``results``, with its ``symbol``, ``r_floor`` (the smallest r rounded down to
+    four decimals) and ``criterion`` (the smallest r the claim asks for)."""
     r = next(r for r in results if claims.get(r.claim_id).topic == "verification")
     v = verification(r)
-    r_floor = math.floor(v["r_min"] * 1e4) / 1e4
-    corr = (f"the mean normal force follows p′/Z in every test (Pearson r ≥ {r_floor:.4f}, the criterion "
-            f"{claims.CORRELATION_MIN:g})")
-    if v["identity_checked"]:
-        return Plain(f"{corr}, and the Love–Weber identity Σ f_n ℓ = 3p′V behind it holds at {v['snapshots']} "
-                     "snapshots")
-    return Plain(f"its {r.symbol} on this build says only that {corr}; the Love–Weber identity Σ f_n ℓ = 3p′V "
-                 f"behind it is not checked on the walled files ({', '.join(v['walled'])}), whose snapshots hold "
-                 "no ball–wall contacts: it is tested with the wall contacts in tests/physics/test_walls.py")
+    return {**v, "symbol": r.symbol, "r_floor": math.floor(v["r_min"] * 1e4) / 1e4, "criterion": claims.CORRELATION_MIN}
 
 
 def runs(ds: xr.Dataset) -> dict:
