@@ -90,3 +90,11 @@ def test_n_l_crossing_interpolates_in_log_s_and_says_the_side_when_nothing_brack
     # a seed that did not liquefy (NaN) does not enter the median
     assert rolling_scale.n_l_crossing({0.25: np.array([5.0, np.nan, 7]), 1.0: np.array([11.0, 11, 11])},
                                       9.0)["between"] == (0.25, 1.0)
+
+
+def test_stage_b_specs_name_their_stage_and_sources_in_the_header():
+    specs = rolling_scale.stage_b_specs({0.1: {"UC1": 0.19}}, stage="Stage B' of book/campaigns/rolling_scale_round3.md",
+                                        sources="rolling_scale_map_weak.nc")
+    (text,) = specs.values()
+    assert text.startswith("# Stage B' of book/campaigns/rolling_scale_round3.md at s = 0.1:")
+    assert "rolling_scale_map_weak.nc" in text and "mu_prep: [0.1900]" in text and "rolling_limit_scale: [0.1]" in text

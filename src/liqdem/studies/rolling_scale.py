@@ -105,10 +105,12 @@ def fig_flow_boundary(outcome: dict):
     return fig
 
 
-def stage_b_specs(mu_prep: dict, seeds=(1, 2, 3)) -> dict:
+def stage_b_specs(mu_prep: dict, seeds=(1, 2, 3), stage: str = "Stage B of book/campaigns/rolling_scale.md",
+                  sources: str = "rolling_scale_map.nc and rolling_scale_map_dense.nc") -> dict:
     """Stage B's campaign specs, written mechanically from the rule's μ_prep (``mu_prep``:
     :func:`.flow_boundary.mu_prep_per_scale`): one spec per s, UC1-cyclic at quick scale on the UC1 sample
-    at its μ_prep (rounded to 4 decimals, as the calibration records), at the map's step.  Returns
+    at its μ_prep (rounded to 4 decimals, as the calibration records), at the map's step.  ``stage`` and
+    ``sources`` name the plan's stage and the files the μ_prep came from, in the spec's header.  Returns
     {file name: YAML text}; an s whose UC1 μ_prep is beyond the sweep gets no spec (ValueError lists it)."""
     missing = [s for s, m in mu_prep.items() if not math.isfinite(m.get("UC1", math.nan))]
     if missing:
@@ -118,9 +120,9 @@ def stage_b_specs(mu_prep: dict, seeds=(1, 2, 3)) -> dict:
     for s, m in sorted(mu_prep.items()):
         tag = f"{s:g}".replace(".", "p")
         out[f"rolling_scale_cyclic_s{tag}.yaml"] = "\n".join([
-            f"# Stage B of book/campaigns/rolling_scale.md at s = {s:g}: UC1-cyclic at quick scale on the UC1 sample",
+            f"# {stage} at s = {s:g}: UC1-cyclic at quick scale on the UC1 sample",
             f"# at the rule's mu_prep {m['UC1']:.4f} (written by liqdem.studies.rolling_scale.stage_b_specs from",
-            "# rolling_scale_map.nc and rolling_scale_map_dense.nc).  3 cases.",
+            f"# {sources}).  {len(seeds)} cases.",
             f"# Run: liqdem campaign book/campaigns/rolling_scale_cyclic_s{tag}.yaml --workers 2   (resumable)",
             f"name: rolling_scale_cyclic_s{tag}",
             f"out: ../../data/beyond/rolling_scale_cyclic_s{tag}",
