@@ -112,6 +112,12 @@ def calibrated_phi0(sc: Screen) -> tuple[list[list[str]], dict]:
     return rows, closest
 
 
+def closest_value(closest: dict | None) -> Plain:
+    """The closest any row of :func:`calibrated_phi0` comes to the paper's three void ratios (the smallest
+    largest |Δe|), to the void ratios' three decimals ("0.020"); "–" without rows."""
+    return Plain(f"{min(closest.values()):.3f}" if closest else "–")
+
+
 def eligible(closest: dict) -> list[tuple[str, str]]:
     """The (map name, definition) of :func:`calibrated_phi0` whose best φ0 meets the rule's tolerance."""
     return [k for k, v in closest.items() if v <= ps.E_TOL]
