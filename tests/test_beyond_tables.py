@@ -161,6 +161,15 @@ def test_the_size_values_quote_means_over_the_scales_and_claim_counts():
     assert size_tables.cyclic_n_l(_size(), "paper") == "not run" and size_tables.cyclic_n_l(_size(), "quick") == "–"
 
 
+def test_the_seed_scatter_is_quoted_as_its_range_over_the_tests():
+    assert repr(size_tables.sd_span(_size(), "ci")) == f"{np.std([0.70, 0.72], ddof=1):.3f}"  # both tests' sd agree
+    size = _size()
+    size["void_ratio_before_shear"][1, 0, 1] = 0.95
+    assert repr(size_tables.sd_span(size, "ci")) == f"{np.std([0.70, 0.72], ddof=1):.3f}–{np.std([0.90, 0.95], ddof=1):.3f}"
+    assert repr(size_tables.sd_span(_size(), "paper")) == f"{0.0:.3f}"  # UC1's two seeds alone
+    assert repr(size_tables.sd_span(_size(), "quick")) == "–" and repr(size_tables.sd_span(None, "ci")) == "–"
+
+
 def test_the_wall_times_are_those_of_the_paper_scale_runs_in_minutes():
     rows = size_tables.wall_time_rows(_size())
     assert rows[0] == ["UC1", 1, "2.0", "1.0"] and rows[-1] == ["UC1-cyclic", 1, "(UC1's sample)", "10.0"]

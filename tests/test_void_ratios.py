@@ -53,9 +53,10 @@ def test_headline_reads_the_build_and_the_paper_size_means():
     assert repr(h["p_verdict"]) == "not met" and 'data-verdict="not"' in h["p_verdict"]._repr_html_()
     assert repr(close["p_verdict"]) == "met" and 'data-claim="paper-void-ratios" data-scope="paper" data-verdict="reproduced"' \
         in close["p_verdict"]._repr_html_()
-    assert repr(h["p_mu_paper"]) == " / ".join(f"{presets.MU_PREP[s]:g}" for s in ("UC1", "UC2", "UC3"))
+    assert repr(h["p_mu_paper"]) == "0.12 / 0.18 / 0.20"  # the paper's two decimals
     assert repr(h["p_mu_used"]) == "–" and repr(h["p_e_interior"]) == "–" and repr(h["p_closest"]) == "–"
     assert repr(vr.headline(SAMPLES, HIST, paper, {"a": 0.03, "b": 0.021})["p_closest"]) == "0.021"
+    assert repr(vr.headline(SAMPLES, HIST, paper, {"a": 0.0200183})["p_closest"]) == "0.020"
 
 
 def test_the_box_states_the_calibrated_mu_prep_and_the_interior_of_the_committed_paper_size_ensemble():
@@ -86,6 +87,9 @@ def test_stage_rows_and_reached(monkeypatch):
     assert rows[2][5] == "–"
     assert values["e_UC2"] == 0.79 and values["de_UC3"] == pytest.approx(0.80 - presets.TARGET_VOID_RATIO["UC3"])
     assert repr(values["prep_boundary"]) == "walls" and repr(values["prep_lever_arm"]) == "contact_radius"
+    assert rows[2][1] == "0.20"  # the paper's μ_prep of UC3 to its two decimals
+    cal = presets.CALIBRATIONS[("walls", "contact_radius")]["row"]
+    assert repr(values["prep_cal_scale"]) == cal["scale"] and repr(values["prep_cal_seeds"]).endswith("seeds")
 
 
 def test_compressions_and_mass_passing():
@@ -122,6 +126,10 @@ def test_rate_check_of_the_committed_file_matches_its_pairs():
     w = pc.worst_mean_shift(pc.seed_mean_changes(pairs), "walls")
     assert repr(r["values"]["rate_mean_walls_ok"]) == ("within" if w < pc.RATE_BOUND else "outside")
     assert r["reading"] in ("rate-free", "rate-dependent")
+    seeds = sorted({k for g in pc.seed_mean_changes(pairs) for k in g["seeds"]})
+    assert repr(r["values"]["rate_nseeds"]) == f"{['no', 'one', 'two', 'three', 'four', 'five'][len(seeds)]} seeds"
+    assert repr(r["values"]["rate_bound"]) == f"{pc.RATE_BOUND:g}" and repr(r["values"]["rate_cloud"]) == f"{presets.STUDY_CLOUD:g}"
+    assert repr(vr.paper_walls_seeds(checks)) == "three seeds" and repr(vr.paper_walls_seeds(None)) == "–"
     empty = preparation_rate.check(None)
     assert empty["pairs"] is None and empty["reading"] == "not run"
     assert repr(empty["values"]["rate_walls"]) == "– (not run yet)"
@@ -159,6 +167,32 @@ def test_the_paper_size_preparation_against_the_committed_files():
     assert repr(r["rest_steps"]).startswith(f"{lo_steps:,.0f} to ")
     c = pp.phi0_curves(curve)
     assert len(c["phi0"]) == len(c["global"]["UC3"]) == len(c["shells"])
+
+
+def test_the_paper_s_preparation_campaigns_are_quoted_from_their_specs(tmp_path):
+    from liqdem.campaign.spec import load_spec
+    d = beyond_dir().parents[1] / "campaigns"
+    v = {k: repr(x) for k, x in pp.campaign_values(d).items()}
+    curve = load_spec(d / "paper_size_phi0.yaml").grid
+    assert v["pp_phi0_lo"] == f"{min(curve['initial_solid_fraction']):g}" and v["pp_phi0_hi"] == f"{max(curve['initial_solid_fraction']):g}"
+    assert v["pp_seeds"] == "1–3" and v["pp_big_phi0"] == "0.3, 0.45 and 0.6" and v["pp_big_seeds"] == "1"
+    assert v["pp_rest_ratios"] == "0.25 and 4" and v["pp_rest_phi0"] == "0.4" and v["pp_rest_seeds"] == "1–3"
+    assert v["pp_fixed_steps"] == str(presets.PreparationConfig().rearrange_steps)
+    for n in pp.CAMPAIGNS:  # a steps campaign that rearranges to rest does not run the fixed steps
+        text = (d / f"paper_size_{n}.yaml").read_text()
+        (tmp_path / f"paper_size_{n}.yaml").write_text(text.replace("rearrangement: steps", "rearrangement: rest"))
+    with pytest.raises(ValueError, match="fixed rearrangement"):
+        pp.campaign_values(tmp_path)
+    p = {k: repr(x) for k, x in pp.paper_pair().items()}
+    assert p == {"pp_paper_pair": "0.745 and 0.792", "pp_paper_spread": "0.047"}
+
+
+def test_the_compressions_settings_are_the_protocol_s_defaults():
+    v = {k: repr(x) for k, x in pp.protocol_values().items()}
+    cfg = presets.PreparationConfig()
+    assert v["prep_I"] == "1·10⁻³" and v["prep_stress_tol"] == "0.5 %" and v["prep_ufr_tol"] == "1·10⁻⁴"
+    rate = cfg.inertial_number * np.sqrt(cfg.p_high / presets.TABLE1.density) / cfg.d50
+    assert v["prep_rate_high"] == f"{rate:.0f}" and int(v["prep_rate_low"]) < int(v["prep_rate_high"])
 
 
 def test_the_paper_size_preparation_without_its_files():

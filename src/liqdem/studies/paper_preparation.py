@@ -10,10 +10,13 @@ from __future__ import annotations
 
 import numpy as np
 
+from pathlib import Path
+
 from .. import presets
 from . import paper_size as ps
+from .paper_values import E as PAPER_E, e_text
 from .sources import MONOTONIC
-from .tables import Plain
+from .tables import Plain, seed_span
 
 MISSING = "– (paper_size_phi0_paper not run yet)"
 PHI0_HEADER = ["φ0", "sample", "global e (mean ± sd)", "inset 2 d50", "inset 3 d50", "inset 4 d50", "the paper",
@@ -24,6 +27,45 @@ REST_HEADER = ["sample", "rest criterion (rms speed / walls' speed)", "e (mean o
                "change from ratio 1 (± s.e.)"]
 PAPER_SAMPLES = ("UC1", "UC3")
 """The samples prepared at the paper's size on the φ0 curve."""
+
+
+CAMPAIGNS = ("phi0", "phi0_paper", "rest", "steps")
+"""The campaigns of the preparation as the paper states it: ``book/campaigns/paper_size_<name>.yaml``."""
+
+
+def _list(xs) -> str:
+    """'0.3, 0.45 and 0.6' of the values ``xs`` (as few digits as they need)."""
+    t = [f"{x:g}" for x in xs]
+    return t[0] if len(t) == 1 else ", ".join(t[:-1]) + " and " + t[-1]
+
+
+def campaign_values(campaigns: Path) -> dict:
+    """What the campaign specs of :data:`CAMPAIGNS` in the folder ``campaigns`` run, by glue name:
+    ``pp_phi0_lo`` and ``pp_phi0_hi`` (the φ0 range of the quick curve), ``pp_seeds`` (its seeds, '1–3'),
+    ``pp_big_phi0`` ('0.3, 0.45 and 0.6') and ``pp_big_seeds`` of the paper-size runs, ``pp_rest_ratios``
+    ('0.25 and 4': the rest criteria beside ratio 1), ``pp_rest_phi0`` and ``pp_rest_seeds`` (the φ0 and
+    the seeds of the rest and fixed-steps runs), and ``pp_fixed_steps``, the fixed rearrangement of the
+    default protocol (``PreparationConfig.rearrange_steps``) that the ``steps`` campaign runs."""
+    from ..campaign.spec import load_spec
+    spec = {n: load_spec(Path(campaigns) / f"paper_size_{n}.yaml") for n in CAMPAIGNS}
+    curve, big, rest, steps = (spec[n] for n in CAMPAIGNS)
+    if steps.overrides.get("rearrangement") != "steps":  # a spec cannot set the step count: the default's
+        raise ValueError("paper_size_steps.yaml does not run the default protocol's fixed rearrangement")
+    phi = curve.grid["initial_solid_fraction"]
+    return {"pp_phi0_lo": Plain(f"{min(phi):g}"), "pp_phi0_hi": Plain(f"{max(phi):g}"),
+            "pp_seeds": Plain(seed_span(curve.grid["seed"])),
+            "pp_big_phi0": Plain(_list(big.grid["initial_solid_fraction"])), "pp_big_seeds": Plain(seed_span(big.grid["seed"])),
+            "pp_rest_ratios": Plain(_list(rest.grid["rest_speed_ratio"])),
+            "pp_rest_phi0": Plain(f"{rest.overrides['initial_solid_fraction']:g}"),
+            "pp_rest_seeds": Plain(seed_span(rest.grid["seed"])),
+            "pp_fixed_steps": presets.PreparationConfig().rearrange_steps}
+
+
+def paper_pair() -> dict:
+    """The paper's void ratios of :data:`PAPER_SAMPLES` and their spread, as the chapter quotes them:
+    ``pp_paper_pair`` ('0.745 and 0.792') and ``pp_paper_spread`` ('0.047')."""
+    a, b = (PAPER_E[s] for s in PAPER_SAMPLES)
+    return {"pp_paper_pair": Plain(f"{e_text(a)} and {e_text(b)}"), "pp_paper_spread": Plain(e_text(b - a))}
 
 
 def phi0_rows(curve) -> tuple[list[list[str]], dict]:
@@ -85,8 +127,8 @@ def at_paper_size(curve, big) -> tuple[list[list[str]] | None, dict]:
 
 def rest_rows(curve, rest, steps) -> tuple[list[list[str]] | None, dict]:
     """The rest criterion at φ0 = 0.4: a row per (sample, criterion) with the seed-mean e and its change
-    from the default ratio 1 (± standard error), for the ratios of ``rest`` and the fixed 4000 steps of
-    ``steps``; and ``{"rest_steps": range of the rearrangement steps under the rest criterion}``.  None
+    from the default ratio 1 (± standard error), for the ratios of ``rest`` and the fixed steps of
+    ``steps`` (``PreparationConfig.rearrange_steps``); and ``{"rest_steps": range of the rearrangement steps under the rest criterion}``.  None
     and "–" when a file is missing."""
     if curve is None or rest is None or steps is None:
         return None, {"rest_steps": Plain("–")}
@@ -96,7 +138,7 @@ def rest_rows(curve, rest, steps) -> tuple[list[list[str]] | None, dict]:
         cells = {"1 (default of the paper's reading)": ref}
         for ratio in rest["rest_speed_ratio"].values:
             cells[f"{ratio:g}"] = rest["void_ratio_before_shear"].sel(test=s, rest_speed_ratio=ratio).values.ravel()
-        cells["fixed 4000 steps"] = steps["void_ratio_before_shear"].sel(test=s).values.ravel()
+        cells[f"fixed {presets.PreparationConfig().rearrange_steps} steps"] = steps["void_ratio_before_shear"].sel(test=s).values.ravel()
         for name, v in cells.items():
             d = v - ref
             rows.append([s, name, f"{np.mean(v):.4f}", f"{np.mean(d):+.4f} ± {np.std(d, ddof=1) / np.sqrt(d.size):.4f}"
@@ -104,3 +146,19 @@ def rest_rows(curve, rest, steps) -> tuple[list[list[str]] | None, dict]:
     n_rest = np.concatenate([rest["rearrangement_steps"].values.ravel(),
                              curve["rearrangement_steps"].sel(initial_solid_fraction=0.4).values.ravel()])
     return rows, {"rest_steps": Plain(f"{np.nanmin(n_rest):,.0f} to {np.nanmax(n_rest):,.0f}")}
+
+
+def protocol_values() -> dict:
+    """The compressions' settings of :class:`~liqdem.protocols.preparation.PreparationConfig` (its defaults)
+    as the chapter quotes them: ``prep_I`` (the inertial number, '1·10⁻³'), ``prep_rate_low`` and
+    ``prep_rate_high`` (the servo's largest strain rate I·√(σ_t/ρ)/d50 (1/s) at the two targets, with
+    Table 1's d50 and the particle density, no density scaling; whole numbers), ``prep_stress_tol`` ('0.5 %')
+    and ``prep_ufr_tol`` ('1·10⁻⁴'), the stage's end: every normal stress within the first of the target and
+    the unbalanced-force ratio below the second."""
+    from .model_tables import sci
+    cfg = presets.PreparationConfig()
+    rate = {t: cfg.inertial_number * np.sqrt(p / presets.TABLE1.density) / cfg.d50
+            for t, p in (("low", cfg.p_low), ("high", cfg.p_high))}
+    return {"prep_I": Plain(sci(cfg.inertial_number)), "prep_rate_low": Plain(f"{rate['low']:.0f}"),
+            "prep_rate_high": Plain(f"{rate['high']:.0f}"), "prep_stress_tol": Plain(f"{100 * cfg.stress_tol:g} %"),
+            "prep_ufr_tol": Plain(sci(cfg.ufr_tol))}

@@ -10,6 +10,8 @@ from __future__ import annotations
 import numpy as np
 
 from . import preparation_checks as pc
+from ..presets import STUDY_CLOUD
+from .size_tables import seeds as seed_words
 from .tables import Plain, seed_span
 
 PAIR_HEADER = ["sample", "boundary", "seed", "I", "e at I", "e at I/2", "Δe", "e at I/4 (Δ from I/2)",
@@ -62,7 +64,9 @@ def check(checks) -> dict:
     for the two tables; ``pairs`` None without the file), ``reading`` ("rate-free", "rate-dependent",
     or "not run"), and ``values`` by glue name: the largest single change per boundary (``rate_periodic``,
     ``rate_walls``, ``rate_walls_int``), the largest seed-mean shift (``rate_mean_*``) and whether it is
-    within :data:`.preparation_checks.RATE_BOUND` (``rate_mean_*_ok``), the seeds, the seed scatter of
+    within :data:`.preparation_checks.RATE_BOUND` (``rate_mean_*_ok``; the bound itself ``rate_bound``), the
+    seeds (``rate_seeds``, '1–3', and ``rate_nseeds``, 'three seeds'), the study's cloud the check prepares
+    (``rate_cloud``, :data:`liqdem.presets.STUDY_CLOUD`), the seed scatter of
     e and of the interior e (``rate_scatter``, ``rate_scatter_int``: min–max), the interior's standard
     errors (``rate_sem_int``) and in how many walled groups the interior shift grows as the rate falls
     (``rate_int_trend``, "k of n")."""
@@ -76,7 +80,11 @@ def check(checks) -> dict:
         mean = name.replace("rate_", "rate_mean_")
         values[mean] = _four(w)
         values[mean + "_ok"] = Plain("–" if np.isnan(w) else ("within" if w < pc.RATE_BOUND else "outside"))
-    values["rate_seeds"] = Plain(seed_span({k for g in groups[False] for k in g["seeds"]}))
+    seeds = {k for g in groups[False] for k in g["seeds"]}
+    values["rate_seeds"] = Plain(seed_span(seeds))
+    values["rate_nseeds"] = Plain(seed_words(len(seeds)))
+    values["rate_bound"] = Plain(f"{pc.RATE_BOUND:g}")
+    values["rate_cloud"] = Plain(f"{STUDY_CLOUD:g}")
     values["rate_scatter"] = _span(g["scatter"] for g in groups[False])
     values["rate_scatter_int"] = _span(g["scatter"] for g in groups[True])
     values["rate_sem_int"] = _span(x for g in groups[True] for x in g["sem"].values())

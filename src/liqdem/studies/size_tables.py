@@ -48,6 +48,18 @@ def seed_sd(size: xr.Dataset, t: str, sc: str) -> float:
     return float(v.std(ddof=1)) if v.size > 1 else float("nan")
 
 
+def sd_span(size: xr.Dataset | None, sc: str) -> Plain:
+    """The range of :func:`seed_sd` over the tests at scale ``sc``, three decimals ("0.005–0.007", one value
+    where they agree to three decimals); "–" without the file, the scale or two seeds."""
+    if size is None or sc not in size["scale"].values:
+        return Plain("–")
+    sd = [x for x in (seed_sd(size, str(t), sc) for t in size["size_test"].values) if np.isfinite(x)]
+    if not sd:
+        return Plain("–")
+    lo, hi = f"{min(sd):.3f}", f"{max(sd):.3f}"
+    return Plain(lo if lo == hi else f"{lo}–{hi}")
+
+
 def table_rows(size: xr.Dataset) -> list[list]:
     """Rows (scale, particles, test, seeds run, global e, interior e, responses, q peak in kPa as
     mean ± sd, the claims' symbols per seed) of every (scale, test) that ran; the claims of a test are

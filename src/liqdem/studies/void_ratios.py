@@ -16,6 +16,9 @@ import numpy as np
 from .. import presets
 from ..packing import mass_median_diameter
 from .ensemble import sample_void_ratios
+from .paper_size_tables import closest_value
+from .paper_values import mu_text
+from .size_tables import seeds
 from .sources import MONOTONIC, preparation_stages
 from .tables import Plain
 
@@ -53,10 +56,10 @@ def headline(samples: dict, hist: dict, paper, closest: dict | None = None) -> d
            "p_e_target": Plain(" / ".join(f"{presets.TARGET_VOID_RATIO[s]:.3f}" for s in MONOTONIC)),
            "p_e_paper": Plain("–"), "p_e_interior": Plain("–"), "p_n_seeds": Plain("–"), "p_worst": float("nan"),
            "p_within": Plain("–"), "p_verdict": Plain("–"), "p_tol": Plain(f"{E_TOL:g}"),
-           "p_mu_paper": Plain(" / ".join(f"{presets.MU_PREP[s]:g}" for s in MONOTONIC)),
+           "p_mu_paper": Plain(" / ".join(mu_text(presets.MU_PREP[s]) for s in MONOTONIC)),
            "p_mu_used": Plain(" / ".join(" or ".join(f"{m:g}" for m in used[s]) for s in MONOTONIC)
                               if all(used.get(s) for s in MONOTONIC) else "–"),
-           "p_closest": Plain(f"{min(closest.values()):.3f}" if closest else "–")}
+           "p_closest": closest_value(closest)}
     if len(pe) == len(MONOTONIC):
         means = {s: float(np.mean(pe[s][1])) for s in MONOTONIC}
         inner = {s: float(np.mean(pe[s][2])) for s in MONOTONIC}
@@ -91,15 +94,16 @@ def reached(samples: dict, hist: dict) -> tuple[list[list[str]], dict]:
     """The void ratios reached, as (rows, glue values).  A row per sample: the paper's μ_prep, the μ_prep
     and cloud solid fraction used, our global and interior void ratio (4 decimals, "–" where the cell is
     periodic), the paper's and the difference.  Values: ``e_<s>`` and ``de_<s>`` (floats), ``n_particles``,
-    ``prep_boundary`` (boundary of the last sample), ``prep_lever_arm`` (UC1's rolling lever arm) and
-    ``scale``."""
+    ``prep_boundary`` (boundary of the last sample), ``prep_lever_arm`` (UC1's rolling lever arm),
+    ``scale``, and the seeds and scale of that row's μ_prep calibration (``prep_cal_seeds``, 'three seeds',
+    and ``prep_cal_scale``, from :data:`liqdem.presets.CALIBRATIONS`; "–" where the row has none)."""
     target = presets.TARGET_VOID_RATIO
     rows, values = [], {}
     for s, ds in samples.items():
         e = float(ds.attrs["void_ratio"])
         used = json.loads(ds.attrs["preparation_key"])["preparation"]
         e_int = interior_void_ratio(ds)
-        rows.append([s, f"{presets.MU_PREP[s]:.3g}", f"{used['mu_prep']:.4g}", f"{used['initial_solid_fraction']:.2f}",
+        rows.append([s, mu_text(presets.MU_PREP[s]), f"{used['mu_prep']:.4g}", f"{used['initial_solid_fraction']:.2f}",
                      f"{e:.4f}", "–" if np.isnan(e_int) else f"{e_int:.4f}", f"{target[s]:.3f}", f"{e - target[s]:+.4f}"])
         values[f"e_{s}"] = e
         values[f"de_{s}"] = e - target[s]
@@ -107,6 +111,9 @@ def reached(samples: dict, hist: dict) -> tuple[list[list[str]], dict]:
     values["prep_boundary"] = Plain(used.get("boundary", "periodic"))
     values["prep_lever_arm"] = Plain(json.loads(samples["UC1"].attrs["preparation_key"])["material"]["rolling"]["lever_arm"])
     values["scale"] = Plain(str(hist["UC1"].attrs["scale"]))
+    cal = presets.CALIBRATIONS.get((str(values["prep_boundary"]), str(values["prep_lever_arm"])))
+    values["prep_cal_seeds"] = Plain(seeds(len(cal["row"]["seeds"])) if cal else "–")
+    values["prep_cal_scale"] = Plain(cal["row"]["scale"] if cal else "–")
     return rows, values
 
 
@@ -125,6 +132,14 @@ def mass_passing(sample) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 def mass_medians(samples: dict) -> dict:
     """``{d50_<s>: mass-median diameter (mm)}`` of each sample."""
     return {f"d50_{s}": mass_median_diameter(2 * ds["radius"].values) * 1e3 for s, ds in samples.items()}
+
+
+def paper_walls_seeds(checks) -> Plain:
+    """How many seeds the walled samples at the paper's size of ``preparation_checks.nc`` ran ('three
+    seeds'); "–" without the file or the group."""
+    if checks is None or not np.any(checks["group"].values == "paper_walls"):
+        return Plain("–")
+    return Plain(seeds(len(set(checks["seed"].values[checks["group"].values == "paper_walls"].tolist()))))
 
 
 def paper_walls_rows(checks) -> list[list[str]] | None:
