@@ -70,6 +70,21 @@ def test_profile_and_stage_rows():
     assert v == {"tts_tried_min": 4.0, "tts_ref_min": 15.0}
 
 
+def test_the_clean_run_is_described_by_its_record():
+    tts = {"date_utc": "2026-12-18T11:49:17Z", "nproc": 2,
+           "stages": [{"stage": "prepare UC1: expansion", "wall_s": 60.4}, {"stage": "prepare UC1: rearrangement", "wall_s": 7.0},
+                      {"stage": "prepare UC2: expansion", "wall_s": 7.6}, {"stage": "prepare UC3: expansion", "wall_s": 5.4},
+                      {"stage": "test UC1", "wall_s": 138.0, "threads": 2}]}
+    v = bm.clean_run(tts)
+    assert {k: repr(x) for k, x in v.items() if k != "tts_first_s"} == {
+        "tts_date": "2026-12-18", "tts_nproc": "2", "tts_threads": "2", "tts_first": "prepare UC1: expansion",
+        "tts_first_others": "5–8"}
+    assert v["tts_first_s"] == 60.4
+    assert repr(bm.clean_run(None)["tts_threads"]) == "–" and np.isnan(bm.clean_run(None)["tts_first_s"])
+    committed = bm.clean_run(bm.load(bench_dir())["tts"])
+    assert repr(committed["tts_first"]).startswith("prepare UC1") and repr(committed["tts_threads"]) != "–"
+
+
 def test_the_committed_benchmark_records_load():
     b = bm.load(bench_dir())
     assert set(b) == {"results", "profile", "tts", "tried"} and b["results"]["records"]

@@ -215,3 +215,22 @@ def summary(b: dict) -> dict:
         out.update(sum_min=t["sum_of_stages_s"] / 60, wall_min=t["make_data_wall_s"] / 60, nproc=t["nproc"],
                    date=t["date_utc"], tts_note=t.get("note", ""))
     return out
+
+
+def clean_run(tts: dict | None) -> dict:
+    """What the paper-scale record says of the run it timed, by glue name: ``tts_date`` (the day, UTC),
+    ``tts_nproc`` (cores), ``tts_threads`` (the threads its stages record, '2'), ``tts_first`` (the first
+    stage's name), ``tts_first_s`` (its wall seconds, a float) and ``tts_first_others`` (the wall seconds of
+    the same stage of the other samples, 'a–b'); "–" (NaN for the seconds) without the record."""
+    if not tts:
+        return {"tts_date": Plain("–"), "tts_nproc": Plain("–"), "tts_threads": Plain("–"), "tts_first": Plain("–"),
+                "tts_first_s": float("nan"), "tts_first_others": Plain("–")}
+    stages = tts["stages"]
+    first = stages[0]["stage"]
+    kind = first.split(":", 1)[-1]
+    others = [r["wall_s"] for r in stages[1:] if r["stage"].split(":", 1)[-1] == kind]
+    threads = sorted({r["threads"] for r in stages if "threads" in r})
+    return {"tts_date": Plain(tts["date_utc"][:10]), "tts_nproc": Plain(str(tts["nproc"])),
+            "tts_threads": Plain(" / ".join(map(str, threads)) or "–"), "tts_first": Plain(first),
+            "tts_first_s": float(stages[0]["wall_s"]),
+            "tts_first_others": Plain(f"{min(others):.0f}–{max(others):.0f}" if others else "–")}
