@@ -39,7 +39,8 @@ def values() -> dict:
     """The paper's values by glue name: ``paper_e_<s>`` and ``paper_mu_<s>`` per sample; ``paper_e_all`` and
     ``paper_mu_all`` ("a / b / c" in the order UC1, UC2, UC3) and ``paper_mu_list`` ("a, b and c");
     ``paper_mu_final`` (the friction of the shear), ``paper_p_low``, ``paper_p0`` and ``paper_q_amp`` (kPa),
-    ``paper_csr`` (q_amp / (2 p′0)) and ``paper_nl`` (the cycle of initial liquefaction, '9th');
+    ``paper_csr`` (q_amp / (2 p′0)), ``paper_nl`` and ``paper_nl_n`` (the cycle of initial liquefaction, '9th'
+    and '9'), ``paper_mu_r`` (the rolling resistance coefficient, '12') and ``paper_damping`` (local damping);
     ``paper_d50``, ``paper_d_min`` and ``paper_d_max`` (mm) and ``paper_d_mid``, the median (mm) of a
     distribution uniform in number between the smallest and the largest diameter."""
     out = {}
@@ -51,7 +52,9 @@ def values() -> dict:
                paper_mu_list=Plain(", ".join(mus[:-1]) + " and " + mus[-1]), paper_mu_final=Plain(mu_text(TABLE1.friction)),
                paper_p_low=Plain(kpa(TABLE1.p_low)), paper_p0=Plain(kpa(TABLE1.p0)),
                paper_q_amp=Plain(kpa(TABLE1.q_amplitude)), paper_csr=Plain(f"{TABLE1.q_amplitude / (2 * TABLE1.p0):g}"),
-               paper_nl=Plain(ordinal(LIQUEFACTION_CYCLE)), paper_d50=Plain(f"{TABLE1.d50 * 1e3:.3f}"), paper_d_min=Plain(f"{TABLE1.d_min * 1e3:.3f}"),
+               paper_nl=Plain(ordinal(LIQUEFACTION_CYCLE)), paper_nl_n=Plain(str(LIQUEFACTION_CYCLE)),
+               paper_mu_r=Plain(f"{TABLE1.rolling_resistance_coefficient:g}"), paper_damping=Plain(f"{TABLE1.local_damping:g}"),
+               paper_d50=Plain(f"{TABLE1.d50 * 1e3:.3f}"), paper_d_min=Plain(f"{TABLE1.d_min * 1e3:.3f}"),
                paper_d_max=Plain(f"{TABLE1.d_max * 1e3:.3f}"),
                paper_d_mid=Plain(f"{(TABLE1.d_min + TABLE1.d_max) / 2 * 1e3:.3f}"))
     return out
