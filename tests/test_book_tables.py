@@ -13,6 +13,16 @@ def test_plain_is_its_text_and_compares_by_it():
     assert tables.Plain("a") != tables.Plain("b")
 
 
+def test_plain_reads_back_in_a_glue_text_role_as_itself():
+    from IPython.core.formatters import format_display_data
+    from myst_nb.core.variables import format_plain_text
+    for text in ("0.020", "0.150", "0.20", "15, 12", "4000", "0.12 / 0.18 / 0.20", "1–3", "walls", "0.7", "[0.1]"):
+        stored = format_display_data(tables.Plain(text))[0]["text/plain"]
+        assert format_plain_text(stored, "") == text and format_plain_text(stored, "s") == text
+    assert format_display_data(tables.Plain("walls"))[0]["text/plain"] == "walls"  # quoted only where needed
+    assert tables.read_back("0.020") == "0.02" and tables.read_back("a b") == "a b"
+
+
 def test_say_fills_the_template_of_the_case():
     t = {"ok": "met to {x}", "no": "not met ({x})"}
     assert tables.say(t, "no", x=0.5).text == "not met (0.5)"

@@ -20,11 +20,27 @@ class Plain:
     def __repr__(self):
         return self.text
 
+    def _repr_pretty_(self, p, cycle):
+        """The text/plain form that MyST-NB's ``glue`` stores and its ``{glue:text}`` role reads back with
+        ``ast.literal_eval``: the text itself, quoted only where that would read it as another text (a number
+        that loses its trailing zeros, "0.020" as 0.02; "15, 12" as a tuple)."""
+        p.text(self.text if read_back(self.text) == self.text else repr(self.text))
+
     def __eq__(self, other):
         return isinstance(other, Plain) and other.text == self.text
 
     def __hash__(self):
         return hash(self.text)
+
+
+def read_back(text: str) -> str:
+    """What a ``{glue:text}`` role without a format shows of the text/plain ``text``: ``str`` of its
+    ``ast.literal_eval`` where that parses, else the text (MyST-NB's ``format_plain_text``)."""
+    from ast import literal_eval
+    try:
+        return str(literal_eval(text))
+    except (SyntaxError, ValueError, TypeError, MemoryError, RecursionError):
+        return text
 
 
 def glue_all(values: dict, glue=None) -> None:
