@@ -98,3 +98,18 @@ def test_stage_b_specs_name_their_stage_and_sources_in_the_header():
     (text,) = specs.values()
     assert text.startswith("# Stage B' of book/campaigns/rolling_scale_round3.md at s = 0.1:")
     assert "rolling_scale_map_weak.nc" in text and "mu_prep: [0.1900]" in text and "rolling_limit_scale: [0.1]" in text
+
+
+def test_the_precheck_interpolates_the_median_n_l_at_s_star_between_its_neighbours():
+    n_l = {0.25: np.array([5.0, 6, 5]), 1.0: np.array([13.0, 12, 11])}
+    assert math.isnan(rolling_scale.n_l_at(n_l, 0.162))                      # no neighbour below s* yet
+    assert rolling_scale.precheck(n_l, 0.162) == {"case": "pending", "n_l": pytest.approx(math.nan, nan_ok=True)}
+    assert rolling_scale.precheck(n_l, math.nan)["case"] == "no-s-star"
+    assert rolling_scale.n_l_at(n_l, 0.25) == 5
+    assert rolling_scale.n_l_at(n_l, 0.5) == pytest.approx(5 + 7 * 0.5, rel=1e-12)   # halfway in ln s
+    n_l[0.1] = np.array([3.0, 2, 3])
+    got = rolling_scale.precheck(n_l, 0.1 * 2.5 ** 0.5)                       # halfway between 0.1 and 0.25
+    assert got["case"] == "fail" and got["n_l"] == pytest.approx(4.0, rel=1e-12)
+    n_l[0.1] = np.array([5.0, 6, 5])
+    assert rolling_scale.precheck(n_l, 0.162) == {"case": "pass", "n_l": pytest.approx(5.0)}
+    assert rolling_scale.precheck(n_l, 0.162, minimum=6)["case"] == "fail"

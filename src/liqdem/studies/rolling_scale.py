@@ -63,6 +63,41 @@ def n_l_crossing(n_l: dict, target: float) -> dict:
     return {"s": math.nan, "between": None, "side": "below" if all(m > target for _, m in pts) else "above"}
 
 
+PRECHECK_MIN_N_L = 5.0
+"""Rule step 3 of ``book/campaigns/rolling_scale_round3.md``: the smallest quick-scale median N_L at s* for
+which stage C runs (the paper's 9 − 2, divided by the default's growth of N_L from quick scale to 13 528
+particles, 12 → 17, about 1.4)."""
+
+
+def n_l_at(n_l: dict, s: float) -> float:
+    """The median N_L of stage B (``n_l``: :func:`n_l_per_scale`) at ``s``, linear in ln s between the two
+    neighbouring s around it whose medians are known (rule step 3 of round 3); the median itself where s
+    was run; NaN where no known median lies on one side of s."""
+    pts = sorted((k, median_n_l(v)) for k, v in n_l.items())
+    pts = [(k, m) for k, m in pts if math.isfinite(m)]
+    for k, m in pts:
+        if k == s:
+            return m
+    lo = [(k, m) for k, m in pts if k < s]
+    hi = [(k, m) for k, m in pts if k > s]
+    if not (lo and hi) or not math.isfinite(s):
+        return math.nan
+    (s0, m0), (s1, m1) = lo[-1], hi[0]
+    return m0 + (m1 - m0) * (math.log(s) - math.log(s0)) / (math.log(s1) - math.log(s0))
+
+
+def precheck(n_l: dict, s_star: float, minimum: float = PRECHECK_MIN_N_L) -> dict:
+    """Rule step 3 of round 3: ``{"case", "n_l"}`` with the case ``"no-s-star"`` (the rule picked none),
+    ``"pending"`` (a neighbour's median is not known yet), ``"pass"`` (the interpolated quick median
+    N_L at s* is at least ``minimum``: stage C runs) or ``"fail"`` (below it: stage C does not run)."""
+    if not math.isfinite(s_star):
+        return {"case": "no-s-star", "n_l": math.nan}
+    v = n_l_at(n_l, s_star)
+    if not math.isfinite(v):
+        return {"case": "pending", "n_l": v}
+    return {"case": "pass" if v >= minimum else "fail", "n_l": v}
+
+
 def map_table(outcome: dict, mu_prep: dict, n_l: dict | None = None) -> tuple[list[list[str]], list[str]]:
     """(rows, header) of the map: per s of ``outcome`` (:func:`.flow_boundary.rule_outcome`) the flowing
     count, the interior and global boundary, the rule's μ_prep per sample (``mu_prep``:
@@ -147,8 +182,11 @@ def book_values(beyond) -> dict:
     (``rolling_scale_map.nc``, round 3's ``rolling_scale_map_weak.nc`` where present, ``rolling_scale_band.nc``,
     ``rolling_scale_map_dense.nc`` and stage B's
     ``rolling_scale_cyclic_s*.nc`` where present): ``outcome`` (:func:`.flow_boundary.rule_outcome`),
-    ``mu_prep`` per s, ``n_l`` per s, ``table`` (rows, header), ``case`` ("picked" or "none") and the
-    glue ``values``.  The quick-scale targets of μ_prep are those of the default's calibration record."""
+    ``mu_prep`` per s, ``n_l`` per s, ``table`` (rows, header), ``case`` ("picked" or "none" over every map
+    file), ``precheck`` (:func:`precheck` at s*), ``cases`` (codes for the chapter's words: ``round2``, the
+    rule on round 2's map alone; ``gap``, the side of the middle the weakest s's boundary lies on;
+    ``cross``, :func:`n_l_crossing` found or its side; ``precheck``; ``other``; ``medians``) and the glue
+    ``values`` (numbers as text).  The quick-scale targets of μ_prep are those of the default's calibration record."""
     import json
     from pathlib import Path
 
@@ -169,25 +207,34 @@ def book_values(beyond) -> dict:
     inside = [r for r in out["rows"] if r["interior"].inside]
     weakest = min(inside, key=lambda r: r["s"]) if inside else None
     b, p = out["band"], out["pick"]
-    from .tables import number
+    round2 = rule_outcome(maps[:1], xr.load_dataset(beyond / "rolling_scale_band.nc"))
+    weak = sorted(float(x) for m_ in maps[1:] for x in m_["rolling_limit_scale"].values)
+    from .tables import and_list, number
     values = {"rs_n_cases": int(sum(r["interior"].n for r in out["rows"])),
               "rs_n_seeds": number(int(m.sizes["seed"])), "rs_n_mu": number(int(m.sizes["mu_prep"])),
-              "rs_n_s": number(len(out["rows"])),
+              "rs_n_s": number(len(out["rows"])), "rs_n_s_round2": number(len(round2["rows"])),
+              "rs_weak_s": and_list([f"{x:g}" for x in weak]) or "–",
               "rs_band_seeds": " / ".join(str(k) for k in b["UC3"]["seeds"]),
               "rs_band_uc2": f"{b['UC2']['e_interior']:.4f}", "rs_band_uc3": f"{b['UC3']['e_interior']:.4f}",
               "rs_middle": f"{p['middle']:.4f}", "rs_s_star": f"{p['s']:.3g}" if math.isfinite(p["s"]) else "none",
               "rs_eb_max": f"{max(r['interior'].e_b for r in inside):.4f}" if inside else "–",
               "rs_eb_min": f"{weakest['interior'].e_b:.4f}" if weakest else "–",
               "rs_s_min": f"{weakest['s']:g}" if weakest else "–",
-              "rs_gap": f"{weakest['interior'].e_b - p['middle']:.3f}" if weakest else "–",
-              "rs_other": ", ".join(f"s = {s:g}" for s in out["other_reading"]) or "no s of the map",
+              "rs_gap": f"{abs(weakest['interior'].e_b - p['middle']):.3f}" if weakest else "–",
+              "rs_other": ", ".join(f"s = {s:g}" for s in out["other_reading"]),
               "rs_nl_medians": "; ".join(f"{median_n_l(v):g} at s = {s:g}" for s, v in sorted(n_l.items())
-                                         if math.isfinite(median_n_l(v))) or "none yet"}
+                                         if math.isfinite(median_n_l(v))),
+              "rs_precheck_min": f"{PRECHECK_MIN_N_L:g}"}
     cross = n_l_crossing(n_l, float(paper.LIQUEFACTION_CYCLE))
-    values["rs_nl_cross"] = (f"s ≈ {cross['s']:.2f} (between s = {cross['between'][0]:g} and "
-                             f"{cross['between'][1]:g})" if math.isfinite(cross["s"]) else
-                             f"no s of stage B (the target lies {cross['side']} them)" if cross["side"] else
-                             "not known yet")
+    values["rs_nl_cross"] = f"{cross['s']:.2f}" if math.isfinite(cross["s"]) else "–"
+    values["rs_nl_cross_between"] = " and ".join(f"{x:g}" for x in cross["between"]) if cross["between"] else "–"
     values["rs_nl_done"] = number(sum(int(np.isfinite(v).all()) for v in n_l.values()))
+    pre = precheck(n_l, p["s"])
+    values["rs_nl_at_star"] = f"{pre['n_l']:.1f}" if math.isfinite(pre["n_l"]) else "–"
+    cases = {"round2": "picked" if math.isfinite(round2["pick"]["s"]) else "none",
+             "gap": ("below" if weakest["interior"].e_b < p["middle"] else "above") if weakest else "none",
+             "cross": "found" if math.isfinite(cross["s"]) else (cross["side"] or "none"),
+             "precheck": pre["case"], "other": "some" if out["other_reading"] else "none",
+             "medians": "some" if values["rs_nl_medians"] else "none"}
     return {"outcome": out, "mu_prep": mu, "n_l": n_l, "table": map_table(out, mu, n_l),
-            "case": "picked" if math.isfinite(p["s"]) else "none", "values": values}
+            "case": "picked" if math.isfinite(p["s"]) else "none", "cases": cases, "precheck": pre, "values": values}
