@@ -13,6 +13,7 @@ THREADS     ?= 2
 PYTEST_ARGS ?=
 BENCH_ARGS  ?=
 WORKERS     ?= 2
+TEST_WORKERS ?= 2
 CAMPAIGN_ARGS ?=
 
 # ---- fixed paths ---------------------------------------------------------------
@@ -42,7 +43,7 @@ help:
 	@echo ""
 	@echo "  make book        run the simulations for SCALE (make data), then build the book"
 	@echo "                   into book/_build/html (open book/_build/html/intro.html)"
-	@echo "  make test        run the test suite: $(PY) -m pytest \$$PYTEST_ARGS"
+	@echo "  make test        run the test suite: $(PY) -m pytest -n TEST_WORKERS --dist loadgroup \$$PYTEST_ARGS"
 	@echo "  make data        run all simulations: liqdem run all --scale SCALE --out data/SCALE"
 	@echo "  make book-only   build the book from the data already in data/SCALE"
 	@echo "  make chapter NAME=undrained"
@@ -63,6 +64,7 @@ help:
 	  "SCALE [$(SCALE)]" "ci | quick | paper: simulation size for data and book" \
 	  "THREADS [$(THREADS)]" "NUMBA_NUM_THREADS for make data / book / book-only" \
 	  "PYTEST_ARGS [$(PYTEST_ARGS)]" "extra pytest arguments, e.g. PYTEST_ARGS='-m \"not slow\"'" \
+	  "TEST_WORKERS [$(TEST_WORKERS)]" "pytest-xdist worker processes of make test (0: one process, no xdist)" \
 	  "BENCH_ARGS [$(BENCH_ARGS)]" "extra arguments for bench/run_bench.py" \
 	  "WORKERS [$(WORKERS)]" "dask workers of make beyond's LocalCluster (one thread each)" \
 	  "CAMPAIGN_ARGS [$(CAMPAIGN_ARGS)]" "extra liqdem campaign arguments, e.g. --scheduler tcp://HOST:8786" \
@@ -94,8 +96,10 @@ $(STAMP): $(ENV_STAMP) pyproject.toml
 venv: $(STAMP)
 
 # ---- tests ---------------------------------------------------------------------
+# TEST_WORKERS pytest-xdist processes; the tests on the quick data set stay on one of them (group
+# quick_data) while the others run the rest. TEST_WORKERS=0 runs everything in this one process.
 test: $(STAMP)
-	$(PY) -m pytest $(PYTEST_ARGS)
+	$(PY) -m pytest $(if $(filter-out 0,$(TEST_WORKERS)),-n $(TEST_WORKERS) --dist loadgroup) $(PYTEST_ARGS)
 
 # ---- simulations and book ----------------------------------------------------
 data book book-only chapter lab: export NUMBA_NUM_THREADS := $(THREADS)

@@ -93,7 +93,17 @@ SLOW_FIXTURES = ("claims_dir", "claims_data", "claims_results", "ci_dir")
 one is a long simulation, marked ``slow`` here so that ``-m "not slow"`` leaves it out."""
 
 
+QUICK_FIXTURES = ("claims_dir", "claims_data", "claims_results")
+"""Fixtures on the quick data set.  Under pytest-xdist (``make test`` runs two workers, ``--dist loadgroup``)
+the tests that use one share the group ``quick_data``, so that one worker makes the data set while the other
+runs the rest; every other test runs with the tests of its module (its group is the module's path), so that a
+module's fixtures are built once and its tests keep their order."""
+
+
 def pytest_collection_modifyitems(config, items):
     for item in items:
-        if set(getattr(item, "fixturenames", ())) & set(SLOW_FIXTURES):
+        used = set(getattr(item, "fixturenames", ()))
+        if used & set(SLOW_FIXTURES):
             item.add_marker(pytest.mark.slow)
+        item.add_marker(pytest.mark.xdist_group("quick_data" if used & set(QUICK_FIXTURES)
+                                                else item.nodeid.split("::")[0]))

@@ -27,8 +27,14 @@ def _data(scale: str, default: Path, env: str | None = None) -> Path:
             problems = validate_file(d / f"{t}.nc")
             assert not problems, f"{d / f'{t}.nc'}: {problems[0]}"
         return d
+    import fcntl
+
     from liqdem.cli import main
-    rc = main(["run", "all", "--scale", scale, "--out", str(d), "--quiet"])
+    d.parent.mkdir(parents=True, exist_ok=True)
+    # one process at a time (pytest-xdist workers): the first makes the data set, the next finds it up to date
+    with open(d.parent / f".{d.name}.pytest-lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        rc = main(["run", "all", "--scale", scale, "--out", str(d), "--quiet"])
     assert rc == 0, f"liqdem run all --scale {scale} --out {d} failed with status {rc}"
     return d
 

@@ -47,6 +47,7 @@ def test_preparation_reaches_stress_target_and_reports_void_ratio(workdir):
 
 def test_same_seed_same_sample_bits(workdir):
     c = _case("UC1")
+    api.prepare_case(c, workdir / "UC1.sample.nc")     # the module's sample (reused where a test made it)
     api.prepare_case(c, workdir / "again.sample.nc", reuse=False)
     a = xr.open_dataset(workdir / "UC1.sample.nc")
     b = xr.open_dataset(workdir / "again.sample.nc")
