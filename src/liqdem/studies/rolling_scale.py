@@ -63,6 +63,19 @@ def n_l_crossing(n_l: dict, target: float) -> dict:
     return {"s": math.nan, "between": None, "side": "below" if all(m > target for _, m in pts) else "above"}
 
 
+ADDITIONS = ("rolling_scale_map_dense.nc", "rolling_scale_map_weak_loose.nc")
+"""The prepare-only additions to the maps that bracket a sample's μ_prep target (round 2's dense one, round
+3's loose one at the knob's limit)."""
+
+def _mu_prep_limit() -> float:
+    from .. import knobs
+    return float(knobs.get("mu_prep").supported[1])
+
+
+MU_PREP_LIMIT = _mu_prep_limit()
+"""The largest μ_prep the knob allows (:mod:`liqdem.knobs`): the test's friction, which the preparation only
+lowers (the paper's Table 1 value, 0.32)."""
+
 PRECHECK_MIN_N_L = 5.0
 """Rule step 3 of ``book/campaigns/rolling_scale_round3.md``: the smallest quick-scale median N_L at s* for
 which stage C runs (the paper's 9 − 2, divided by the default's growth of N_L from quick scale to 13 528
@@ -180,7 +193,7 @@ CALIBRATION_TARGETS = ("UC1", "UC2", "UC3")
 def book_values(beyond) -> dict:
     """Everything the model chapter shows of the map, from the committed files in ``beyond``
     (``rolling_scale_map.nc``, round 3's ``rolling_scale_map_weak.nc`` where present, ``rolling_scale_band.nc``,
-    ``rolling_scale_map_dense.nc`` and stage B's
+    the :data:`ADDITIONS` present and stage B's
     ``rolling_scale_cyclic_s*.nc`` where present): ``outcome`` (:func:`.flow_boundary.rule_outcome`),
     ``mu_prep`` per s, ``n_l`` per s, ``table`` (rows, header), ``case`` ("picked" or "none" over every map
     file), ``precheck`` (:func:`precheck` at s*), ``cases`` (codes for the chapter's words: ``round2``, the
@@ -193,16 +206,16 @@ def book_values(beyond) -> dict:
     import xarray as xr
 
     from .. import paper, presets
-    from .flow_boundary import mu_prep_per_scale, rule_outcome
+    from .flow_boundary import mu_prep_per_scale, rule_outcome, seed_mean_e
     beyond = Path(beyond)
     maps = [xr.load_dataset(beyond / f) for f in ("rolling_scale_map.nc", "rolling_scale_map_weak.nc")
             if (beyond / f).exists()]
     m = maps[0]
     out = rule_outcome(maps, xr.load_dataset(beyond / "rolling_scale_band.nc"))
-    dense = beyond / "rolling_scale_map_dense.nc"
+    additions = [xr.load_dataset(beyond / f) for f in ADDITIONS if (beyond / f).exists()]
     rec = json.loads(presets.calibration_file("walls", "contact_radius", "quick").read_text())
     targets = {k: rec["targets"][k] for k in CALIBRATION_TARGETS}
-    mu = mu_prep_per_scale(maps + ([xr.load_dataset(dense)] if dense.exists() else []), targets)
+    mu = mu_prep_per_scale(maps + additions, targets)
     n_l = n_l_per_scale([xr.load_dataset(f) for f in sorted(beyond.glob("rolling_scale_cyclic_s*.nc"))])
     inside = [r for r in out["rows"] if r["interior"].inside]
     weakest = min(inside, key=lambda r: r["s"]) if inside else None
@@ -229,12 +242,20 @@ def book_values(beyond) -> dict:
     values["rs_nl_cross"] = f"{cross['s']:.2f}" if math.isfinite(cross["s"]) else "–"
     values["rs_nl_cross_between"] = " and ".join(f"{x:g}" for x in cross["between"]) if cross["between"] else "–"
     values["rs_nl_done"] = number(sum(int(np.isfinite(v).all()) for v in n_l.values()))
+    loose = {}
+    for d in additions:
+        for s_, per in seed_mean_e(d).items():
+            if max(per) >= MU_PREP_LIMIT:
+                loose[s_] = per[max(per)]
+    values["rs_loose"] = and_list([f"{e:.4f} at s = {s_:g}" for s_, e in sorted(loose.items())]) or "–"
+    values["rs_loose_targets"] = f"{targets['UC2']:.4f} / {targets['UC3']:.4f}"
+    values["rs_mu_limit"] = f"{MU_PREP_LIMIT:g}"
     pre = precheck(n_l, p["s"])
     values["rs_nl_at_star"] = f"{pre['n_l']:.1f}" if math.isfinite(pre["n_l"]) else "–"
     cases = {"round2": "picked" if math.isfinite(round2["pick"]["s"]) else "none",
              "gap": ("below" if weakest["interior"].e_b < p["middle"] else "above") if weakest else "none",
              "cross": "found" if math.isfinite(cross["s"]) else (cross["side"] or "none"),
              "precheck": pre["case"], "other": "some" if out["other_reading"] else "none",
-             "medians": "some" if values["rs_nl_medians"] else "none"}
+             "medians": "some" if values["rs_nl_medians"] else "none", "loose": "some" if loose else "none"}
     return {"outcome": out, "mu_prep": mu, "n_l": n_l, "table": map_table(out, mu, n_l),
             "case": "picked" if math.isfinite(p["s"]) else "none", "cases": cases, "precheck": pre, "values": values}
