@@ -175,7 +175,9 @@ def test_the_committed_end_states_give_the_chapter_one_row_per_s():
     from liqdem.studies.sources import repo_root
     v = critical_state_book.book_values(repo_root() / "book" / "data" / "beyond")
     rows, header = v["table"]
-    assert [r[0] for r in rows][:4] == ["0.25", "0.4", "0.6", "1"] and len(header) == len(rows[0])
+    scales = [r[0] for r in rows]
+    assert scales == sorted(scales, key=float) and {"0.25", "0.4", "0.6", "1"} <= set(scales)
+    assert len(header) == len(rows[0])
     end = v["end"]
     assert end.attrs["source"] == "liqdem.studies.critical_state" and end.sizes["case"] >= 48
     usable = end["usable"].values == 1

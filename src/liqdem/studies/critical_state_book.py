@@ -113,7 +113,7 @@ def book_values(beyond) -> dict:
     values = {"cs_n": number(int(sum(r.n for r in rows))), "cs_n_usable": number(int(sum(r.n_usable for r in rows))),
               "cs_n_s": number(len(rows)), "cs_scales": ", ".join(f"{r.s:g}" for r in rows),
               "cs_window": f"{100 * WINDOW:g} %", "cs_floor": f"{P_FLOOR / 1e3:g} kPa", "cs_eta_tol": f"{100 * ETA_TOL:g} %",
-              "cs_commit": end.attrs.get("cases_git_commit", "unknown")[:7],
+              "cs_commit": " and ".join(c.strip()[:7] for c in end.attrs.get("cases_git_commit", "unknown").split(",")),
               "cs_lam_min": _f(min(lam), ".3f") if lam else "–", "cs_lam_max": _f(max(lam), ".3f") if lam else "–",
               "cs_ecs_min": _f(min(r.e_cs for r in fin), ".3f") if fin else "–",
               "cs_ecs_max": _f(max(r.e_cs for r in fin), ".3f") if fin else "–",
