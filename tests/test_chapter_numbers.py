@@ -119,22 +119,23 @@ def _ens(n_l):
 def test_cyclic_headline_reads_the_paper_size_median_first():
     h = cyclic.headline(_cyclic(), {"quick": _ens([20, 21, 22]), "paper": _ens([8, np.nan, 11])})
     assert h["where"] == "paper" and repr(h["values"]["c_median"]) == "9.5"
-    assert repr(h["values"]["c_nl_paper"]) == "8 / – / 11 (median 9.5, 3 seeds)"
-    assert repr(h["values"]["c_in_band"]) == "2 of 3 seeds"  # 8 and 11 lie within 9 ± 2
+    assert h["ensembles"]["paper"] == ("run", {"n_l": "8 / – / 11", "median": "9.5", "n": 3})
+    assert h["band"] == ("some", {"k": 2, "n": 3})  # 8 and 11 lie within 9 ± 2
     h = cyclic.headline(_cyclic(n_l=-1), {"quick": _ens([20, 21, 22]), "paper": None})
     assert h["where"] == "quick" and repr(h["values"]["c_nl_build"]) == "none"
-    assert repr(h["values"]["c_nl_paper"]) == "not run yet" and repr(h["values"]["c_in_band"]) == "0 of 3 seeds"
-    assert repr(cyclic.headline(_cyclic(), {"quick": None, "paper": None})["values"]["c_in_band"]) == "–"
+    assert h["ensembles"]["paper"] == ("not-run", {}) and h["band"] == ("some", {"k": 0, "n": 3})
+    assert cyclic.headline(_cyclic(), {"quick": None, "paper": None})["band"] == ("none", {})
 
 
 def test_the_cyclic_verdicts_are_the_scorecard_s_and_the_da_part_follows_its_threshold():
     from liqdem.studies import status_tables
     got = {"paper": {cyclic.NINTH: "not reproduced", cyclic.DA_CLAIM: "partly"}, "build": {cyclic.DA_CLAIM: "partly"}}
     h = cyclic.headline(_cyclic(), {"paper": _ens([17, 17, 17])})
-    m = cyclic.verdict(h, got)
-    assert repr(m) == "not reproduced at the paper's size: N_L within the paper's 9 ± 2 in 0 of 3 seeds, median 17"
+    words = {"paper": "{verdict} | {cycle} {band} {k} {n} {median}", "quick": "quick"}
+    m = cyclic.verdict(h, got, words)
+    assert repr(m) == "not reproduced | 9 2 0 3 17"
     assert 'data-claim="UC1-cyclic-ninth-cycle" data-scope="paper" data-verdict="not"' in m._repr_html_()
-    assert repr(cyclic.verdict(h, {})) == "–"
+    assert repr(cyclic.verdict(h, {}, words)) == "–"
     # the committed paper-size ensemble: liquefaction in every seed, the DA ratio below the threshold in every one
     ens = {"paper": PAPER}
     decided = {s: claims.get(cyclic.DA_CLAIM).decide(outcomes.histories(PAPER, s), None) for s in (1, 2, 3)}
@@ -142,15 +143,15 @@ def test_the_cyclic_verdicts_are_the_scorecard_s_and_the_da_part_follows_its_thr
     got = status_tables.claim_verdicts([build], ens)
     v = cyclic.da_jump(build, ens, got)
     ratios = [decided[s].details["da_ratio"] for s in (1, 2, 3)]
-    assert repr(v["c_da_threshold"]) == f"{claims.DA_RATIO:g}" and repr(v["c_da_paper"]) == " / ".join(f"{r:.2f}" for r in ratios)
-    assert repr(v["c_da_paper_met"]) == f"{sum(r >= claims.DA_RATIO for r in ratios)} of 3 seeds"
-    assert repr(v["c_liq_paper"]) == "3 of 3 seeds"
-    assert repr(v["c_da_build_met"]) == ("met" if ratios[0] >= claims.DA_RATIO else "not met")
+    assert repr(v["values"]["c_da_threshold"]) == f"{claims.DA_RATIO:g}"
+    assert v["ensembles"]["paper"] == ("run", {"ratios": " / ".join(f"{r:.2f}" for r in ratios), "n": 3,
+                                               "met": sum(r >= claims.DA_RATIO for r in ratios), "liq": 3})
+    assert v["build_met"] == (ratios[0] >= claims.DA_RATIO)
     # below the threshold the DA part is not met; the claim stays partly only because liquefaction is reached
     assert all(r < claims.DA_RATIO for r in ratios) and build.outcome == "partly" and "not met)" in build.our_result
-    assert repr(v["c_da_verdict_paper"]) == "partly reproduced" == repr(v["c_da_verdict_build"])
-    assert 'data-scope="paper" data-verdict="partly"' in v["c_da_verdict_paper"]._repr_html_()
-    assert repr(cyclic.da_jump(build, {"quick": None}, {})["c_da_quick"]) == "not run yet"
+    assert repr(v["values"]["c_da_verdict_paper"]) == "partly reproduced" == repr(v["values"]["c_da_verdict_build"])
+    assert 'data-scope="paper" data-verdict="partly"' in v["values"]["c_da_verdict_paper"]._repr_html_()
+    assert cyclic.da_jump(build, {"quick": None}, {})["ensembles"]["quick"] == ("not-run", {"n": 0, "met": 0, "liq": 0})
 
 
 def test_micromechanics_numbers():

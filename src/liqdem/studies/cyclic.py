@@ -17,52 +17,57 @@ from ..claims.criteria import DA_RATIO, N_L_BAND
 from ..paper import LIQUEFACTION_CYCLE
 from . import verdicts
 from .outcomes import histories, n_l
-from .tables import Plain
+from .tables import Plain, say
 
 NINTH = "UC1-cyclic-ninth-cycle"
 """The claim of the paper's cycle of initial liquefaction."""
 DA_CLAIM = "UC1-cyclic-liquefaction"
 """The claim of initial liquefaction with a much larger double amplitude (DA) from it on."""
-WHERE = {"paper": "at the paper's size", "quick": "at quick scale"}
 CYCLE_HEADER = ["cycle N", "ε_a min (%)", "ε_a max (%)", "DA (%)"]
 REVERSAL_HEADER = ["cycle N", "q (kPa)", "p' (kPa)", "mean f_n (mN)", "COV f_n"]
 
 
 def headline(cyc, ens: dict) -> dict:
     """The summary box: ``values`` by glue name (``c_scale``; ``c_nl_build``, this build's N_L or "none";
-    ``c_nl_<name>`` per ensemble of ``ens``, "N_L per seed / … (median m, n seeds)", "not run yet"
-    without the file; ``c_median``, the median N_L of the ensemble the verdict is read on, and
-    ``c_in_band``, in how many of its seeds N_L lies within the paper's cycle ± the claim's band, "k of
-    n seeds") and ``where``, that ensemble ("paper" where the paper-size one has an N_L, else "quick").
-    The verdict itself is :func:`verdict`'s."""
+    ``c_median``, the median N_L of the ensemble the verdict is read on, "–" without one); ``where``, that
+    ensemble ("paper" where the paper-size one has an N_L, else "quick"); ``ensembles``, per ensemble
+    ``name`` of ``ens`` a (case, values): ``"not-run"`` without the file, else ``"run"`` with ``n_l`` (N_L
+    per seed, "8 / – / 11"), ``median`` and ``n`` (seeds); and ``band``, (case, values) of the ensemble
+    the verdict is read on: ``"none"`` without an N_L there, else ``"some"`` with ``k``, in how many of its
+    ``n`` seeds N_L lies within the paper's cycle ± the claim's band.  The chapter words both
+    (:func:`liqdem.studies.tables.say`); the verdict itself is :func:`verdict`'s."""
     nl_build = int(cyc.attrs["initial_liquefaction_cycle"])
     values = {"c_scale": Plain(cyc.attrs["scale"]), "c_nl_build": Plain(nl_build if nl_build > 0 else "none")}
-    medians, band = {}, {}
+    medians, band, per = {}, {}, {}
     for name, ds in ens.items():
         v = n_l(ds)
         done = [x for x in v if x is not None]
         medians[name] = float(np.median(done)) if done else None
-        band[name] = f"{sum(abs(x - LIQUEFACTION_CYCLE) <= N_L_BAND for x in done)} of {len(v)} seeds"
-        values[f"c_nl_{name}"] = Plain(" / ".join("–" if x is None else str(x) for x in v)
-                                       + f" (median {medians[name]:g}, {len(v)} seeds)" if v else "not run yet")
+        band[name] = {"k": sum(abs(x - LIQUEFACTION_CYCLE) <= N_L_BAND for x in done), "n": len(v)}
+        per[name] = ("run", {"n_l": " / ".join("–" if x is None else str(x) for x in v),
+                             "median": "–" if medians[name] is None else f"{medians[name]:g}",
+                             "n": len(v)}) if v else ("not-run", {})
     where = "paper" if medians.get("paper") is not None else "quick"
     ref = medians.get(where)
     values["c_median"] = Plain("–" if ref is None else f"{ref:g}")
-    values["c_in_band"] = Plain(band.get(where, "–") if ref is not None else "–")
-    return {"values": values, "where": where}
+    return {"values": values, "where": where, "ensembles": per,
+            "band": ("some", band[where]) if ref is not None else ("none", {})}
 
 
-def verdict(h: dict, got: dict):
+def verdict(h: dict, got: dict, words: dict):
     """The box's verdict on the paper's cycle: the mark of :data:`NINTH` at the scope ``h["where"]`` of
-    :func:`headline`, decided by the scorecard's rule (``got``: :func:`status_tables.claim_verdicts`), in
-    words with what it rests on ("not reproduced at the paper's size: N_L within 9 ± 2 in 0 of 3 seeds,
-    median 17"); "–" (plain) where that ensemble does not decide it."""
+    :func:`headline`, decided by the scorecard's rule (``got``: :func:`status_tables.claim_verdicts`), its
+    text the chapter's ``words`` for that scope ({scope: text}, :func:`liqdem.studies.tables.say`) with the
+    fields ``verdict`` (:data:`verdicts.WORDS`), ``cycle`` and ``band`` (the paper's cycle and the claim's
+    band), ``k`` and ``n`` (the headline's ``band``) and ``median``; "–" (plain) where that ensemble does
+    not decide it."""
     scope = h["where"]
     v = got.get(scope, {}).get(NINTH)
     if v is None:
         return Plain("–")
-    return verdicts.Mark(NINTH, scope, v, f"{verdicts.WORDS[v]} {WHERE[scope]}: N_L within the paper's {LIQUEFACTION_CYCLE} ± "
-                                 f"{N_L_BAND} in {h['values']['c_in_band']}, median {h['values']['c_median']}")
+    text = say(words, scope, verdict=verdicts.WORDS[v], cycle=LIQUEFACTION_CYCLE, band=N_L_BAND,
+               median=h["values"]["c_median"], **h["band"][1]).text
+    return verdicts.Mark(NINTH, scope, v, text)
 
 
 def _da(result) -> tuple[float, bool]:
@@ -72,18 +77,19 @@ def _da(result) -> tuple[float, bool]:
 
 
 def da_jump(result, ens: dict, got: dict) -> dict:
-    """The double-amplitude part of :data:`DA_CLAIM` as the box states it, by glue name: ``c_da_threshold``
-    (``DA_RATIO``: the smallest DA from initial liquefaction on over the largest before it must
-    reach it); for this build (``result``, its result) ``c_da_build`` (the ratio, 2 decimals, "–" without
-    initial liquefaction) and ``c_da_build_met`` ("met" / "not met"); per ensemble ``name`` of ``ens``
-    ``c_da_<name>`` (the ratio per seed, "2.19 / 2.16 / 2.47"; "not run yet"), ``c_da_<name>_met`` and
-    ``c_liq_<name>`` (in how many seeds the threshold is met, initial liquefaction reached: "0 of 3
-    seeds"); and per scope ``c_da_verdict_<scope>``, the claim's verdict mark by the scorecard's rule
-    (``got``: :func:`status_tables.claim_verdicts`; "–" plain where undecided)."""
+    """The double-amplitude part of :data:`DA_CLAIM` as the box states it: ``values`` by glue name,
+    ``c_da_threshold`` (``DA_RATIO``: the smallest DA from initial liquefaction on over the largest before it
+    must reach it), ``c_da_build`` (this build's ratio, ``result`` its result; 2 decimals, "–" without
+    initial liquefaction) and per scope ``c_da_verdict_<scope>``, the claim's verdict mark by the
+    scorecard's rule (``got``: :func:`status_tables.claim_verdicts`; "–" plain where undecided);
+    ``build_met``, whether this build's ratio reaches the threshold; and ``ensembles``, per ensemble
+    ``name`` of ``ens`` a (case, values): ``"not-run"`` where it has no UC1-cyclic, else ``"run"``, with
+    ``ratios`` (per seed, "2.19 / 2.16 / 2.47"), and in both ``met`` and ``liq`` (in how many of its ``n``
+    seeds the threshold is met, initial liquefaction reached)."""
     thr = DA_RATIO
     r, _ = _da(result)
-    out = {"c_da_threshold": Plain(f"{thr:g}"), "c_da_build": Plain("–" if np.isnan(r) else f"{r:.2f}"),
-           "c_da_build_met": Plain("met" if r >= thr else "not met")}
+    values = {"c_da_threshold": Plain(f"{thr:g}"), "c_da_build": Plain("–" if np.isnan(r) else f"{r:.2f}")}
+    per_ens = {}
     for name, ds in ens.items():
         per = []
         if ds is not None:
@@ -91,13 +97,12 @@ def da_jump(result, ens: dict, got: dict) -> dict:
                 h = histories(ds, s)
                 if "UC1-cyclic" in h:
                     per.append(_da(claims.get(DA_CLAIM).decide(h, None)))
-        n = len(per)
-        out[f"c_da_{name}"] = Plain(" / ".join("–" if np.isnan(x) else f"{x:.2f}" for x, _ in per) or "not run yet")
-        out[f"c_da_{name}_met"] = Plain(f"{sum(x >= thr for x, _ in per)} of {n} seeds")
-        out[f"c_liq_{name}"] = Plain(f"{sum(liq for _, liq in per)} of {n} seeds")
+        counts = {"n": len(per), "met": sum(x >= thr for x, _ in per), "liq": sum(liq for _, liq in per)}
+        per_ens[name] = (("run", {"ratios": " / ".join("–" if np.isnan(x) else f"{x:.2f}" for x, _ in per), **counts})
+                         if per else ("not-run", counts))
     for scope in ("build", *ens):
-        out[f"c_da_verdict_{scope}"] = verdicts.stated(DA_CLAIM, scope, got.get(scope, {}).get(DA_CLAIM), missing="–")
-    return out
+        values[f"c_da_verdict_{scope}"] = verdicts.stated(DA_CLAIM, scope, got.get(scope, {}).get(DA_CLAIM), missing="–")
+    return {"values": values, "build_met": bool(r >= thr), "ensembles": per_ens}
 
 
 def loading(cyc) -> dict:
