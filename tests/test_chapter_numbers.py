@@ -27,28 +27,30 @@ def hist():
 
 
 def test_monotonic_headline_counts_the_paper_responses(hist):
-    v = monotonic.headline(hist, {"paper": PAPER, "quick": None})
+    h = monotonic.headline(hist, {"paper": PAPER, "quick": None})
+    v = h["values"]
     build = {t: classify(hist[t]) for t in ("UC1", "UC2", "UC3")}
     assert v["u_match_build"] == sum(build[t] == PAPER_RESPONSE[t] for t in build) and v["u_n_tests"] == 3
     assert repr(v["u_build"]).startswith(f"UC1 {LETTER[build['UC1']]} (e = ")
     resp = outcomes.responses(PAPER)
     ok = sum(x == PAPER_RESPONSE[t] for t, xs in resp.items() for x in xs)
-    assert repr(v["u_match_paper"]) == f"{ok} of 9 (test, seed) cases"
-    assert repr(v["u_paper"]).endswith("(3 seeds)") and repr(v["u_quick"]) == "not run yet"
-    assert repr(v["u_match_quick"]) == "–"
+    case, paper = h["ensembles"]["paper"]
+    assert case == "run" and (paper["match"], paper["decided"], paper["n"]) == (ok, 9, 3)
+    assert paper["letters"] == ", ".join(f"{t} " + "".join(LETTER[x] for x in xs) for t, xs in resp.items())
+    assert h["ensembles"]["quick"] == ("not-run", {"match": 0, "decided": 0})
 
 
 def test_the_undrained_box_marks_the_response_claims_by_the_scorecard_s_rule(hist):
     from liqdem.studies import status_tables
     results = claims.evaluate(hist, topic="monotonic")
-    v = monotonic.verdict_marks(results, {"paper": PAPER, "quick": None})
+    v = monotonic.verdict_marks(results, {"paper": PAPER, "quick": None}, {"mark": "{claim} {verdict}", "none": "–"})
     at_paper = status_tables.at_paper_size(PAPER)["verdict"]
     assert repr(v["u_claims_paper"]) == ", ".join(f"{c} {verdicts.WORDS[at_paper[c]]}" for c in monotonic.RESPONSE_CLAIMS)
     assert v["u_claims_paper"]._repr_html_().count('data-scope="paper"') == 3
     build = {r.claim_id: r.outcome for r in results}
     assert f'data-claim="UC1-no-liquefaction" data-scope="build" data-verdict="{verdicts.code(build["UC1-no-liquefaction"])}"' \
         in v["u_claims_build"]._repr_html_()
-    assert repr(v["u_claims_quick"]) == "not run yet"
+    assert v["u_claims_quick"].marks == []
 
 
 def test_states_rows_follow_the_classifier(hist):
@@ -79,6 +81,7 @@ def test_paper_size_rows_and_rate():
     assert repr(r["values"]["ps_seeds"]) == "1–3"
     none = monotonic.rate(PAPER, None)
     assert none["case"] == "none" and none["rows"] is None and "ps_same" not in none["values"]
+    assert monotonic.rate(None, half)["values"] == {}
 
 
 def _cyclic(n_l=5, tail=(3, 2)):

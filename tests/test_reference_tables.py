@@ -96,11 +96,11 @@ def test_intro_verdict_counts_this_build_and_the_paper_size_ensemble():
     assert (v["i_n_claims"], v["i_reproduced"], v["i_partly"], v["i_not"]) == (n, len(ids[0::3]), len(ids[1::3]), len(ids[2::3]))
     sizes = status_tables.scale_sizes()
     assert str(v["i_particles"]) == str(sizes["n_particles_quick"]) and str(v["i_paper_particles"]) == str(sizes["n_particles_paper"])
-    assert str(v["i_paper_held"]) == "–" and str(v["i_paper_not"]) == "not run yet"
+    assert not {"i_paper_seeds", "i_paper_held", "i_paper_partly", "i_paper_not"} & set(v)
     paper = load_beyond("paper_size_default.nc")
     v = ref.intro_verdict(results, uc1, paper)
     got = status_tables.at_paper_size(paper)
-    assert str(v["i_paper_held"]) == str(len(got["held"]))
+    assert str(v["i_paper_held"]) == str(len(got["held"])) and str(v["i_paper_seeds"]) == status_tables.runs(paper)["seeds"]
     assert [m.claim for m in v["i_paper_not"].marks] == got["not"] and [m.claim for m in v["i_paper_partly"].marks] == got["partly"]
     assert all(m.scope == "paper" for m in v["i_paper_not"].marks)
 

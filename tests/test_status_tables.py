@@ -55,10 +55,12 @@ def test_a_chapter_s_claim_verdicts_are_the_scorecard_s_and_its_marks_carry_thei
     assert got["build"] == {"UC3-static-liquefaction": "partly"}
     assert {c: got["paper"][c] for c in status_tables.at_paper_size(ens["paper"])["verdict"]} == \
         status_tables.at_paper_size(ens["paper"])["verdict"]  # the one rule of every page
-    m = status_tables.claim_marks(got, ["UC1-no-liquefaction", "UC3-static-liquefaction"], "paper")
-    assert repr(m) == "UC1-no-liquefaction reproduced, UC3-static-liquefaction not reproduced"
-    assert 'data-scope="paper" data-verdict="not">UC3-static-liquefaction not reproduced<' in m._repr_html_()
-    assert repr(status_tables.claim_marks(got, ["UC1-no-liquefaction"], "build")) == "not run yet"
+    words = {"mark": "{claim}: {verdict}", "none": "none here"}
+    m = status_tables.claim_marks(got, ["UC1-no-liquefaction", "UC3-static-liquefaction"], "paper", words)
+    assert [(x.claim, x.verdict) for x in m.marks] == [("UC1-no-liquefaction", "reproduced"),
+                                                        ("UC3-static-liquefaction", "not reproduced")]
+    assert 'data-scope="paper" data-verdict="not">UC3-static-liquefaction: not reproduced<' in m._repr_html_()
+    assert status_tables.claim_marks(got, ["UC1-no-liquefaction"], "build", words).marks == []
     assert status_tables.claim_verdicts([], {"paper": None})["paper"] == {}
 
 

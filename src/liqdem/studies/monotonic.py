@@ -27,36 +27,38 @@ RATE_HEADER = ["seed", "e", "response, I = 1e-3", "smallest p′ (kPa)", "respon
 
 def headline(hist: dict, ens: dict) -> dict:
     """The summary box's numbers: ``u_scale``; ``u_build``, each test's response letter and e of this
-    build ("UC1 D (e = 0.786), …") and ``u_match_build``, how many of the ``u_n_tests`` (3) are the paper's; per
-    ensemble ``name`` of ``ens`` ({"quick": Dataset or None, "paper": …}) ``u_<name>``, the letters per
-    seed ("UC1 DDD, … (3 seeds)", "not run yet" without the file) and ``u_match_<name>`` ("k of n (test,
-    seed) cases", "–")."""
+    build ("UC1 D (e = 0.786), …") and ``u_match_build``, how many of the ``u_n_tests`` (3) are the paper's;
+    and ``ensembles``, per ensemble ``name`` of ``ens`` ({"quick": Dataset or None, "paper": …}) a (case,
+    values) for the chapter to word: ``"not-run"`` without the file, else ``"run"``, with ``letters`` (per
+    test, the letters per seed: "UC1 DDD, …") and ``n`` (seeds); in both ``match`` and ``decided`` (how many
+    of the decided (test, seed) cases respond as the paper's)."""
     build = {t: classify(hist[t]) for t in MONOTONIC}
     out = {"u_scale": Plain(hist["UC1"].attrs["scale"]),
            "u_build": Plain(", ".join(f"{t} {LETTER[r]} (e = {float(hist[t].attrs['void_ratio_before_shear']):.3f})"
                                       for t, r in build.items())),
            "u_match_build": sum(build[t] == PAPER_RESPONSE[t] for t in build), "u_n_tests": len(build)}
+    per = {}
     for name, ds in ens.items():
         resp = responses(ds)
         ok = [x == PAPER_RESPONSE[t] for t, v in resp.items() for x in v if x is not None]
-        n_seeds = len(next(iter(resp.values()), []))
-        words = ", ".join(f"{t} {''.join(LETTER.get(x, '–') for x in v)}" for t, v in resp.items())
-        out[f"u_{name}"] = Plain(f"{words} ({n_seeds} seeds)" if resp else "not run yet")
-        out[f"u_match_{name}"] = Plain(f"{sum(ok)} of {len(ok)} (test, seed) cases" if ok else "–")
-    return out
+        counts = {"match": sum(ok), "decided": len(ok)}
+        per[name] = ("run", {"letters": ", ".join(f"{t} {''.join(LETTER.get(x, '–') for x in v)}" for t, v in resp.items()),
+                             "n": len(next(iter(resp.values()))), **counts}) if resp else ("not-run", counts)
+    return {"values": out, "ensembles": per}
 
 
 RESPONSE_CLAIMS = ("UC1-no-liquefaction", "UC2-quasi-steady-state", "UC3-static-liquefaction")
 """The claims on the three responses, in the box's order."""
 
 
-def verdict_marks(results, ens: dict) -> dict:
+def verdict_marks(results, ens: dict, words: dict) -> dict:
     """The box's verdicts on :data:`RESPONSE_CLAIMS` as verdict marks, by the scorecard's rule
     (:func:`status_tables.claim_verdicts` of ``results``, this build's claim results, and ``ens``):
-    ``u_claims_build`` and ``u_claims_<name>`` per ensemble ("not run yet" where it decides none)."""
+    ``u_claims_build`` and ``u_claims_<name>`` per ensemble, worded with the chapter's ``words``
+    (:func:`status_tables.claim_marks`)."""
     from .status_tables import claim_marks, claim_verdicts
     got = claim_verdicts(results, ens)
-    return {f"u_claims_{scope}": claim_marks(got, RESPONSE_CLAIMS, scope) for scope in ("build", *ens)}
+    return {f"u_claims_{scope}": claim_marks(got, RESPONSE_CLAIMS, scope, words) for scope in ("build", *ens)}
 
 
 def states(hist: dict) -> tuple[list[list[str]], dict]:
@@ -108,11 +110,11 @@ def paper_size_rows(paper) -> list[list[str]] | None:
 def rate(paper, half) -> dict:
     """UC3 at the paper's size sheared at I = 1e-3 and 5e-4 (:func:`.rate_check.monotonic_pairs`):
     ``rows`` (:data:`RATE_HEADER`, None without both files), ``case`` ("none" not run, "rate-free" or
-    "rate-dependent"), and by glue name ``ps_seeds`` and, where run, ``ps_same`` and ``ps_count`` (seeds
+    "rate-dependent"), and by glue name ``ps_seeds`` (where ``paper`` is there) and, where run, ``ps_same`` and ``ps_count`` (seeds
     with the same response / that flow at half the rate), ``ps_n`` (seeds), ``ps_shift`` and ``ps_tol``
     (the shift of the fraction that flows and its tolerance) and ``ps_dp`` (mean change of the smallest
     p′, kPa, signed)."""
-    values = {"ps_seeds": Plain(seed_span(paper["seed"].values) if paper is not None else "– (not run yet)")}
+    values = {} if paper is None else {"ps_seeds": Plain(seed_span(paper["seed"].values))}
     pairs = rate_check.monotonic_pairs(paper, half)
     shift = rate_check.monotonic_shift(pairs)
     if shift is None:

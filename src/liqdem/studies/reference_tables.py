@@ -120,7 +120,8 @@ def intro_verdict(results, hist_uc1: xr.Dataset, paper: xr.Dataset | None) -> di
     ``i_not`` (:func:`.status_tables.build_counts`) and ``i_paper_particles``, ``i_paper_seeds``,
     ``i_paper_held`` (a count), ``i_paper_partly`` and ``i_paper_not`` (verdict marks of
     :func:`.status_tables.at_paper_size`, so that the book checks them against the status chapter's;
-    "–" and "not run yet" without the file)."""
+    ``i_paper_seeds`` the seeds run, "1–3"); without the file none of the ``i_paper_*`` but the particles,
+    for the chapter to word."""
     from . import status_tables
     from .tables import Plain
     c = status_tables.build_counts(results)
@@ -131,11 +132,9 @@ def intro_verdict(results, hist_uc1: xr.Dataset, paper: xr.Dataset | None) -> di
            "i_n_claims": c["n_claims"], "i_reproduced": c["n_reproduced"], "i_partly": c["n_partly"],
            "i_not": c["n_not"], "i_paper_particles": sizes["n_particles_paper"]}
     if paper is None:
-        out.update(i_paper_seeds=Plain("not run yet"), i_paper_held=Plain("–"), i_paper_partly=Plain("not run yet"),
-                   i_paper_not=Plain("not run yet"))
         return out
     v = status_tables.at_paper_size(paper)
-    out.update(i_paper_seeds=Plain(f"seeds {status_tables.runs(paper)['seeds']}"), i_paper_held=Plain(len(v["held"])),
+    out.update(i_paper_seeds=Plain(status_tables.runs(paper)["seeds"]), i_paper_held=Plain(len(v["held"])),
                i_paper_partly=status_tables.verdict_marks(v, "partly"), i_paper_not=status_tables.verdict_marks(v, "not"))
     return out
 

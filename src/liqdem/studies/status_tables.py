@@ -68,12 +68,14 @@ def claim_verdicts(results, ens: dict) -> dict[str, dict[str, str]]:
     return out
 
 
-def claim_marks(got: dict, claim_ids, scope: str, empty: str = "not run yet") -> verdicts.Marks:
+def claim_marks(got: dict, claim_ids, scope: str, words: dict) -> verdicts.Marks:
     """The claims ``claim_ids`` that :func:`claim_verdicts` (``got``) decides at ``scope``, as verdict marks
-    'claim verdict in words' ('UC3-static-liquefaction not reproduced'); ``empty`` where it decides none."""
+    worded by the chapter's ``words``: ``"mark"``, a text with the fields ``claim`` and ``verdict``
+    (:data:`verdicts.WORDS`: "{claim} {verdict}" gives 'UC3-static-liquefaction not reproduced'), and
+    ``"none"``, the text where it decides none."""
     have = got.get(scope, {})
-    return verdicts.Marks([verdicts.Mark(c, scope, have[c], f"{c} {verdicts.WORDS[have[c]]}")
-                           for c in claim_ids if c in have], empty=empty)
+    return verdicts.Marks([verdicts.Mark(c, scope, have[c], words["mark"].format(claim=c, verdict=verdicts.WORDS[have[c]]))
+                           for c in claim_ids if c in have], empty=words["none"])
 
 
 def scorecard(results, quick: xr.Dataset | None, paper: xr.Dataset | None) -> list[list[str]]:
