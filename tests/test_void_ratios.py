@@ -43,37 +43,36 @@ def _ensemble(e_by_test, seeds=(1, 2)):
 def test_headline_reads_the_build_and_the_paper_size_means():
     t = presets.TARGET_VOID_RATIO
     paper = _ensemble({"UC1": [t["UC1"] - 0.002, t["UC1"] + 0.004], "UC2": [t["UC2"]] * 2, "UC3": [t["UC3"] + 0.02] * 2})
-    h = vr.headline(SAMPLES, HIST, paper)
+    got = vr.headline(SAMPLES, HIST, paper)
+    h = got["values"]
     assert repr(h["p_e_build"]) == "0.750 / 0.790 / 0.800" and h["p_n"] == 10 and repr(h["p_scale"]) == "quick"
     assert repr(h["p_e_paper"]) == f"{t['UC1'] + 0.001:.3f} / {t['UC2']:.3f} / {t['UC3'] + 0.02:.3f}"
     assert repr(h["p_n_seeds"]) == "2"
-    assert h["p_worst"] == pytest.approx(0.02) and repr(h["p_within"]) == "outside"
+    assert h["p_worst"] == pytest.approx(0.02) and got["verdict"] == "not reproduced"
     close = vr.headline(SAMPLES, HIST, _ensemble({s: [t[s] + 0.005] * 2 for s in ("UC1", "UC2", "UC3")}))
-    assert close["p_worst"] == pytest.approx(0.005) and repr(close["p_within"]) == "within"
-    assert repr(h["p_verdict"]) == "not met" and 'data-verdict="not"' in h["p_verdict"]._repr_html_()
-    assert repr(close["p_verdict"]) == "met" and 'data-claim="paper-void-ratios" data-scope="paper" data-verdict="reproduced"' \
-        in close["p_verdict"]._repr_html_()
+    assert close["values"]["p_worst"] == pytest.approx(0.005) and close["verdict"] == "reproduced"
     assert repr(h["p_mu_paper"]) == "0.12 / 0.18 / 0.20"  # the paper's two decimals
     assert repr(h["p_mu_used"]) == "–" and repr(h["p_e_interior"]) == "–" and repr(h["p_closest"]) == "–"
-    assert repr(vr.headline(SAMPLES, HIST, paper, {"a": 0.03, "b": 0.021})["p_closest"]) == "0.021"
-    assert repr(vr.headline(SAMPLES, HIST, paper, {"a": 0.0200183})["p_closest"]) == "0.020"
+    assert repr(vr.headline(SAMPLES, HIST, paper, {"a": 0.03, "b": 0.021})["values"]["p_closest"]) == "0.021"
+    assert repr(vr.headline(SAMPLES, HIST, paper, {"a": 0.0200183})["values"]["p_closest"]) == "0.020"
 
 
 def test_the_box_states_the_calibrated_mu_prep_and_the_interior_of_the_committed_paper_size_ensemble():
     paper = load_beyond("paper_size_default.nc")
-    h = vr.headline(SAMPLES, HIST, paper)
+    got = vr.headline(SAMPLES, HIST, paper)
+    h = got["values"]
     used = json.loads(paper.attrs["config_mu_prep"])
     assert repr(h["p_mu_used"]) == " / ".join(f"{used[s][0]:g}" for s in ("UC1", "UC2", "UC3"))
     inner = paper["void_ratio_interior_before_shear"]
     assert repr(h["p_e_interior"]) == " / ".join(f"{float(inner.sel(test_all=s).mean()):.3f}" for s in ("UC1", "UC2", "UC3"))
-    assert repr(h["p_verdict"]) == "met" and repr(h["p_tol"]) == "0.01" and repr(h["p_e_target"]) == "0.745 / 0.783 / 0.792"
+    assert got["verdict"] == "reproduced" and repr(h["p_tol"]) == "0.01" and repr(h["p_e_target"]) == "0.745 / 0.783 / 0.792"
 
 
 def test_headline_without_all_three_samples_decides_nothing():
     for paper in (None, _ensemble({"UC1": [0.74, 0.75]})):
-        h = vr.headline(SAMPLES, HIST, paper)
-        assert repr(h["p_e_paper"]) == "–" and np.isnan(h["p_worst"]) and repr(h["p_within"]) == "–"
-        assert repr(h["p_verdict"]) == "–"
+        got = vr.headline(SAMPLES, HIST, paper)
+        h = got["values"]
+        assert repr(h["p_e_paper"]) == "–" and np.isnan(h["p_worst"]) and got["verdict"] is None
 
 
 def test_stage_rows_and_reached(monkeypatch):
@@ -89,7 +88,7 @@ def test_stage_rows_and_reached(monkeypatch):
     assert repr(values["prep_boundary"]) == "walls" and repr(values["prep_lever_arm"]) == "contact_radius"
     assert rows[2][1] == "0.20"  # the paper's μ_prep of UC3 to its two decimals
     cal = presets.CALIBRATIONS[("walls", "contact_radius")]["row"]
-    assert repr(values["prep_cal_scale"]) == cal["scale"] and repr(values["prep_cal_seeds"]).endswith("seeds")
+    assert repr(values["prep_cal_scale"]) == cal["scale"] and values["prep_cal_seeds"] == len(cal["seeds"])
 
 
 def test_compressions_and_mass_passing():
@@ -124,15 +123,16 @@ def test_rate_check_of_the_committed_file_matches_its_pairs():
     worst = max(abs(p["de"]) for p in pairs if p["boundary"] == "periodic")
     assert repr(r["values"]["rate_periodic"]) == f"{worst:.4f}"
     w = pc.worst_mean_shift(pc.seed_mean_changes(pairs), "walls")
-    assert repr(r["values"]["rate_mean_walls_ok"]) == ("within" if w < pc.RATE_BOUND else "outside")
+    assert r["within"]["rate_mean_walls_ok"] == (w < pc.RATE_BOUND)
     assert r["reading"] in ("rate-free", "rate-dependent")
     seeds = sorted({k for g in pc.seed_mean_changes(pairs) for k in g["seeds"]})
-    assert repr(r["values"]["rate_nseeds"]) == f"{['no', 'one', 'two', 'three', 'four', 'five'][len(seeds)]} seeds"
+    assert r["n_seeds"] == len(seeds)
     assert repr(r["values"]["rate_bound"]) == f"{pc.RATE_BOUND:g}" and repr(r["values"]["rate_cloud"]) == f"{presets.STUDY_CLOUD:g}"
-    assert repr(vr.paper_walls_seeds(checks)) == "three seeds" and repr(vr.paper_walls_seeds(None)) == "–"
+    assert vr.paper_walls_seeds(checks) == 3 and vr.paper_walls_seeds(None) is None
     empty = preparation_rate.check(None)
     assert empty["pairs"] is None and empty["reading"] == "not run"
-    assert repr(empty["values"]["rate_walls"]) == "– (not run yet)"
+    assert empty["values"]["rate_walls"] is None and empty["within"]["rate_mean_walls_ok"] is None
+    assert empty["trend"] is None and empty["n_seeds"] == 0
 
 
 def test_pair_and_group_rows_lay_out_the_shifts():
@@ -198,5 +198,5 @@ def test_the_compressions_settings_are_the_protocol_s_defaults():
 def test_the_paper_size_preparation_without_its_files():
     assert pp.phi0_rows(None) == (None, {"flow_phi0": "", "flows": False})
     rows, v = pp.at_paper_size(None, None)
-    assert rows is None and repr(v["offset_g"]) == pp.MISSING and np.isnan(v["lo_phi"])
+    assert rows is None and v["offset_g"] is None is v["paper_uc3_max"] and np.isnan(v["lo_phi"])
     assert pp.rest_rows(None, None, None)[0] is None

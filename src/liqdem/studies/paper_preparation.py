@@ -18,7 +18,6 @@ from .paper_values import E as PAPER_E, e_text
 from .sources import MONOTONIC
 from .tables import Plain, seed_span
 
-MISSING = "– (paper_size_phi0_paper not run yet)"
 PHI0_HEADER = ["φ0", "sample", "global e (mean ± sd)", "inset 2 d50", "inset 3 d50", "inset 4 d50", "the paper",
                "responses per seed"]
 PAPER_HEADER = ["sample", "φ0", "global e, 13 528", "quick − 13 528", "inset 3 d50, 13 528", "quick − 13 528 ",
@@ -101,10 +100,10 @@ def at_paper_size(curve, big) -> tuple[list[list[str]] | None, dict]:
     rearrangement steps; values by glue name: ``paper_uc3_max`` (UC3's largest e and its φ0),
     ``offset_g`` (range of the global offsets), and at the lowest and highest φ0 (``lo_phi``, ``hi_phi``,
     floats) UC1's and UC3's e (``lo_uc1`` …) and their spread (``lo_spread``, ``hi_spread``).  Without the
-    files: no rows, the two ranges :data:`MISSING` and the numbers NaN."""
+    files: no rows, the two ranges None and the numbers NaN."""
     if curve is None or big is None:
         numbers = {f"{end}_{k}": float("nan") for end in ("lo", "hi") for k in ("phi", "uc1", "uc3", "spread")}
-        return None, {"paper_uc3_max": Plain(MISSING), "offset_g": Plain(MISSING), **numbers}
+        return None, {"paper_uc3_max": None, "offset_g": None, **numbers}
     off_g = ps.offset_curves(curve, big, seeds=[1])
     off_i = ps.offset_curves(curve, big, var="void_ratio_interior_3d50", seeds=[1])
     rows = []

@@ -11,7 +11,6 @@ import numpy as np
 
 from . import preparation_checks as pc
 from ..presets import STUDY_CLOUD
-from .size_tables import seeds as seed_words
 from .tables import Plain, seed_span
 
 PAIR_HEADER = ["sample", "boundary", "seed", "I", "e at I", "e at I/2", "Δe", "e at I/4 (Δ from I/2)",
@@ -50,8 +49,8 @@ def group_rows(groups: dict) -> list[list]:
     return rows
 
 
-def _four(x: float) -> Plain:
-    return Plain("– (not run yet)" if np.isnan(x) else f"{x:.4f}")
+def _four(x: float) -> Plain | None:
+    return None if np.isnan(x) else Plain(f"{x:.4f}")
 
 
 def _span(values) -> Plain:
@@ -63,34 +62,34 @@ def check(checks) -> dict:
     """The rate check of ``checks`` (``preparation_checks.nc``, or None): ``pairs`` and ``groups`` (rows
     for the two tables; ``pairs`` None without the file), ``reading`` ("rate-free", "rate-dependent",
     or "not run"), and ``values`` by glue name: the largest single change per boundary (``rate_periodic``,
-    ``rate_walls``, ``rate_walls_int``), the largest seed-mean shift (``rate_mean_*``) and whether it is
-    within :data:`.preparation_checks.RATE_BOUND` (``rate_mean_*_ok``; the bound itself ``rate_bound``), the
-    seeds (``rate_seeds``, '1–3', and ``rate_nseeds``, 'three seeds'), the study's cloud the check prepares
-    (``rate_cloud``, :data:`liqdem.presets.STUDY_CLOUD`), the seed scatter of
-    e and of the interior e (``rate_scatter``, ``rate_scatter_int``: min–max), the interior's standard
-    errors (``rate_sem_int``) and in how many walled groups the interior shift grows as the rate falls
-    (``rate_int_trend``, "k of n")."""
+    ``rate_walls``, ``rate_walls_int``) and the largest seed-mean shift (``rate_mean_*``; each None where not
+    run), the bound :data:`.preparation_checks.RATE_BOUND` (``rate_bound``), the seeds (``rate_seeds``,
+    '1–3'), the study's cloud the check prepares (``rate_cloud``, :data:`liqdem.presets.STUDY_CLOUD`), the
+    seed scatter of e and of the interior e (``rate_scatter``, ``rate_scatter_int``: min–max) and the
+    interior's standard errors (``rate_sem_int``); ``within``, whether each seed-mean shift lies within the
+    bound, by the glue name of its reading (``rate_mean_*_ok``: True, False, None where not run);
+    ``n_seeds``, how many seeds; and ``trend``, (k, n): in k of the n walled groups run at I/4 the interior
+    shift grows as the rate falls (None where none ran at I/4)."""
     pairs = [] if checks is None else pc.rate_pairs(checks)
     groups = {False: pc.seed_mean_changes(pairs), True: pc.seed_mean_changes(pairs, True)}
-    values = {}
+    values, within = {}, {}
     for name, b, interior in (("rate_periodic", "periodic", False), ("rate_walls", "walls", False),
                               ("rate_walls_int", "walls", True)):
         values[name] = _four(pc.worst_rate_change(pairs, b, interior))
         w = pc.worst_mean_shift(groups[interior], b)
         mean = name.replace("rate_", "rate_mean_")
         values[mean] = _four(w)
-        values[mean + "_ok"] = Plain("–" if np.isnan(w) else ("within" if w < pc.RATE_BOUND else "outside"))
+        within[mean + "_ok"] = None if np.isnan(w) else bool(w < pc.RATE_BOUND)
     seeds = {k for g in groups[False] for k in g["seeds"]}
     values["rate_seeds"] = Plain(seed_span(seeds))
-    values["rate_nseeds"] = Plain(seed_words(len(seeds)))
     values["rate_bound"] = Plain(f"{pc.RATE_BOUND:g}")
     values["rate_cloud"] = Plain(f"{STUDY_CLOUD:g}")
     values["rate_scatter"] = _span(g["scatter"] for g in groups[False])
     values["rate_scatter_int"] = _span(g["scatter"] for g in groups[True])
     values["rate_sem_int"] = _span(x for g in groups[True] for x in g["sem"].values())
     trend = [t for t in (pc.grows_as_rate_falls(g) for g in groups[True]) if t is not None]
-    values["rate_int_trend"] = Plain("– (not run at I/4)" if not trend else f"{sum(trend)} of {len(trend)}")
     wm = [pc.worst_mean_shift(groups[False], b) for b in ("periodic", "walls")]
     reading = "not run" if np.isnan(wm).any() else ("rate-free" if max(wm) < pc.RATE_BOUND else "rate-dependent")
     return {"pairs": None if checks is None else pair_rows(pairs), "groups": group_rows(groups),
-            "reading": reading, "values": values}
+            "reading": reading, "values": values, "within": within, "n_seeds": len(seeds),
+            "trend": (sum(trend), len(trend)) if trend else None}

@@ -60,6 +60,12 @@ def number(n: int) -> str:
     return WORDS[n] if 0 <= n < len(WORDS) else str(n)
 
 
+def counted(n: int, one: str, many: str) -> str:
+    """A count with the chapter's noun as the chapters write it in prose: ``counted(3, "seed", "seeds")``
+    is 'three seeds', ``counted(1, …)`` 'one seed' (:func:`number`)."""
+    return f"{number(n)} {one if n == 1 else many}"
+
+
 def and_list(items) -> str:
     """Items as the chapters list them in prose: "a", "a and b", "a, b and c"; "" for none."""
     items = [str(x) for x in items]

@@ -18,7 +18,6 @@ from ..packing import mass_median_diameter
 from .ensemble import sample_void_ratios
 from .paper_size_tables import closest_value
 from .paper_values import mu_text
-from .size_tables import seeds
 from .sources import MONOTONIC, preparation_stages
 from .tables import Plain
 
@@ -41,13 +40,12 @@ def headline(samples: dict, hist: dict, paper, closest: dict | None = None) -> d
     of the build), ``p_e_build`` (its void ratios, "e1 / e2 / e3"), ``p_e_target`` (the paper's), ``p_e_paper`` (seed means of the
     paper-size ensemble ``paper``, "–" unless all three samples are in it) and ``p_e_interior`` (of its
     interior e, "–" where it has none), ``p_n_seeds`` (seeds per sample), ``p_worst`` (largest |seed mean −
-    paper's e|, a float) and ``p_within`` ("within" / "outside" the ±:data:`E_TOL` asked, ``p_tol``; "–"
-    without the ensemble); ``p_verdict``, that verdict as a mark of :data:`VOID_RATIO_CLAIM` at the paper's
-    size ("met" / "not met"; plain "–" without the ensemble); ``p_mu_paper`` (the paper's μ_prep) and
+    paper's e|, a float), ``p_tol`` (the ±:data:`E_TOL` asked); ``p_mu_paper`` (the paper's μ_prep) and
     ``p_mu_used`` (the ensemble's, from its ``config_mu_prep``, "–" where not recorded); ``p_closest``, the
     closest the rows prepared with the paper's μ_prep come to its three void ratios (the smallest value of
-    ``closest``, :func:`paper_size_tables.calibrated_phi0`; "–" without)."""
-    from .verdicts import Mark
+    ``closest``, :func:`paper_size_tables.calibrated_phi0`; "–" without); and ``verdict``, the outcome of
+    :data:`VOID_RATIO_CLAIM` at the paper's size ("reproduced" where ``p_worst`` is within ``p_tol``, else
+    "not reproduced"; None without the ensemble), for the chapter to word and mark."""
     e_build = {s: float(samples[s].attrs["void_ratio"]) for s in samples}
     pe = sample_void_ratios(paper) if paper is not None else {}
     used = json.loads(paper.attrs.get("config_mu_prep", "{}")) if paper is not None else {}
@@ -55,7 +53,7 @@ def headline(samples: dict, hist: dict, paper, closest: dict | None = None) -> d
            "p_e_build": Plain(" / ".join(f"{e_build[s]:.3f}" for s in MONOTONIC)),
            "p_e_target": Plain(" / ".join(f"{presets.TARGET_VOID_RATIO[s]:.3f}" for s in MONOTONIC)),
            "p_e_paper": Plain("–"), "p_e_interior": Plain("–"), "p_n_seeds": Plain("–"), "p_worst": float("nan"),
-           "p_within": Plain("–"), "p_verdict": Plain("–"), "p_tol": Plain(f"{E_TOL:g}"),
+           "p_tol": Plain(f"{E_TOL:g}"),
            "p_mu_paper": Plain(" / ".join(mu_text(presets.MU_PREP[s]) for s in MONOTONIC)),
            "p_mu_used": Plain(" / ".join(" or ".join(f"{m:g}" for m in used[s]) for s in MONOTONIC)
                               if all(used.get(s) for s in MONOTONIC) else "–"),
@@ -69,10 +67,9 @@ def headline(samples: dict, hist: dict, paper, closest: dict | None = None) -> d
                    p_e_interior=Plain(" / ".join(f"{inner[s]:.3f}" for s in MONOTONIC)
                                       if all(np.isfinite(v) for v in inner.values()) else "–"),
                    p_n_seeds=Plain(" / ".join(map(str, sorted({len(pe[s][0]) for s in MONOTONIC})))),
-                   p_worst=worst, p_within=Plain("within" if ok else "outside"),
-                   p_verdict=Mark(VOID_RATIO_CLAIM, "paper", "reproduced" if ok else "not reproduced",
-                                  "met" if ok else "not met"))
-    return out
+                   p_worst=worst)
+        return {"values": out, "verdict": "reproduced" if ok else "not reproduced"}
+    return {"values": out, "verdict": None}
 
 
 def stage_rows(samples: dict) -> list[list[str]]:
@@ -95,8 +92,8 @@ def reached(samples: dict, hist: dict) -> tuple[list[list[str]], dict]:
     and cloud solid fraction used, our global and interior void ratio (4 decimals, "–" where the cell is
     periodic), the paper's and the difference.  Values: ``e_<s>`` and ``de_<s>`` (floats), ``n_particles``,
     ``prep_boundary`` (boundary of the last sample), ``prep_lever_arm`` (UC1's rolling lever arm),
-    ``scale``, and the seeds and scale of that row's μ_prep calibration (``prep_cal_seeds``, 'three seeds',
-    and ``prep_cal_scale``, from :data:`liqdem.presets.CALIBRATIONS`; "–" where the row has none)."""
+    ``scale``, and the seeds and scale of that row's μ_prep calibration (``prep_cal_seeds``, how many, None,
+    and ``prep_cal_scale``, "–", where the row has none; from :data:`liqdem.presets.CALIBRATIONS`)."""
     target = presets.TARGET_VOID_RATIO
     rows, values = [], {}
     for s, ds in samples.items():
@@ -112,7 +109,7 @@ def reached(samples: dict, hist: dict) -> tuple[list[list[str]], dict]:
     values["prep_lever_arm"] = Plain(json.loads(samples["UC1"].attrs["preparation_key"])["material"]["rolling"]["lever_arm"])
     values["scale"] = Plain(str(hist["UC1"].attrs["scale"]))
     cal = presets.CALIBRATIONS.get((str(values["prep_boundary"]), str(values["prep_lever_arm"])))
-    values["prep_cal_seeds"] = Plain(seeds(len(cal["row"]["seeds"])) if cal else "–")
+    values["prep_cal_seeds"] = len(cal["row"]["seeds"]) if cal else None
     values["prep_cal_scale"] = Plain(cal["row"]["scale"] if cal else "–")
     return rows, values
 
@@ -134,12 +131,12 @@ def mass_medians(samples: dict) -> dict:
     return {f"d50_{s}": mass_median_diameter(2 * ds["radius"].values) * 1e3 for s, ds in samples.items()}
 
 
-def paper_walls_seeds(checks) -> Plain:
-    """How many seeds the walled samples at the paper's size of ``preparation_checks.nc`` ran ('three
-    seeds'); "–" without the file or the group."""
+def paper_walls_seeds(checks) -> int | None:
+    """How many seeds the walled samples at the paper's size of ``preparation_checks.nc`` ran; None without
+    the file or the group."""
     if checks is None or not np.any(checks["group"].values == "paper_walls"):
-        return Plain("–")
-    return Plain(seeds(len(set(checks["seed"].values[checks["group"].values == "paper_walls"].tolist()))))
+        return None
+    return len(set(checks["seed"].values[checks["group"].values == "paper_walls"].tolist()))
 
 
 def paper_walls_rows(checks) -> list[list[str]] | None:
