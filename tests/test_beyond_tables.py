@@ -48,8 +48,8 @@ def test_the_spread_counts_claims_seeds_and_ranges_from_the_file():
     assert v["n_swapped"] == 1                                # seed 2: UC2 looser than UC3
     assert v["e_std_max"] == pytest.approx(np.std([0.80, 0.83], ddof=1))
     assert (v["uc1_qmax_lo"], v["uc1_qmax_hi"], v["uc23_q_lo"], v["uc23_q_hi"]) == (1000, 1200, 80, 600)
-    assert repr(v["claims_every"]) == "a (2 of 2)" and repr(v["claims_some"]) == "b (1 of 2)"
-    assert repr(v["claims_never"]) == "c (0 of 2)"            # an undecided claim is in no list
+    assert v["claims_every"] == [{"name": "a", "k": 2, "n": 2}] and v["claims_some"] == [{"name": "b", "k": 1, "n": 2}]
+    assert v["claims_never"] == [{"name": "c", "k": 0, "n": 2}]   # an undecided claim is in no list
     assert robustness_tables.mu_prep_gap(rob) == pytest.approx(0.0245)
     del rob.attrs["config_mu_prep"]
     assert robustness_tables.mu_prep_gap(rob) is None
@@ -194,6 +194,7 @@ def test_the_figures_draw_the_seed_means_and_the_medians():
     fig = ensemble_figures.resistance_figure(CSR)
     median = [ln for ln in fig.axes[0].lines if ln.get_label() == "median of the liquefied seeds"][0]
     assert median.get_xdata().tolist() == [20, 6.5] and median.get_ydata().tolist() == [0.25, 0.3]
+    assert ensemble_figures.resistance_figure(CSR, note="a note").axes[0].get_title().endswith("\na note")
     fig = ensemble_figures.size_figure(_size().assign(size_fn_cov=_size()["size_q"] * 0))
     labels = [ln.get_label() for ln in fig.axes[2].lines]
     assert "paper (13528 particles), 1 seed" in labels and "ci (1000 particles)" in labels
@@ -214,10 +215,9 @@ def test_fig_7_gets_one_point_per_cycle_of_the_cyclic_test():
 
 def test_the_seeds_each_file_ran_are_counted_from_the_file():
     size = xr.load_dataset(BEYOND / "size.nc")
-    c = {k: repr(v) for k, v in size_tables.seed_counts(size).items()}
-    assert (c["size_nseeds_ci"], c["size_nseeds_quick"], c["size_nseeds_paper"]) == ("five seeds", "five seeds", "one seed")
-    assert c["size_seedlist_paper"] == "1" and c["size_seedlist_ci"] == "1–5"
-    assert size_tables.seeds(3) == "three seeds"
+    c = size_tables.seed_counts(size)
+    assert (c["size_nseeds_ci"], c["size_nseeds_quick"], c["size_nseeds_paper"]) == (5, 5, 1)
+    assert repr(c["size_seedlist_paper"]) == "1" and repr(c["size_seedlist_ci"]) == "1–5"
     t = {k: repr(v) for k, v in size_tables.paper_targets().items()}
     assert t == {"paper_e_uc3": "0.792", "paper_e_gap_23": "0.009"}
 

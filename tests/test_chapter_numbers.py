@@ -178,9 +178,9 @@ def test_micromechanics_headline_on_a_rebuilt_ensemble(hist, monkeypatch):
     v = micro.headline(hist, {"paper": PAPER, "quick": None})
     assert v["m_build"] == 2
     col = outcomes.column(PAPER)
-    assert repr(v["m_paper"]).startswith(f"UC3 {col['UC3-force-trends']['reproduced']} of "
-                                         f"{col['UC3-force-trends']['decided']} seeds")
-    assert repr(v["m_quick"]) == "not run yet"
+    assert v["m_paper"][0] == {"test": "UC3", "k": col["UC3-force-trends"]["reproduced"],
+                               "n": col["UC3-force-trends"]["decided"]}
+    assert v["m_quick"] == []
 
 
 def test_strong_network_counts_and_shares():

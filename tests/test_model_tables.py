@@ -46,14 +46,14 @@ def test_the_model_form_summary_names_the_closest_row_and_the_best_on_each_obser
     v = model_tables.model_form_values(rows)
     assert (v["mf_rows_done"], v["mf_rows_complete"], v["mf_rows_total"]) == (3, 3, 6)
     assert repr(v["mf_best"]) == "walls / contact_radius" and repr(v["mf_best_distance"]) == "0.020"
-    assert repr(v["mf_nl_rows"]) == "periodic / length (2 of 3)"
-    assert repr(v["mf_resp_rows"]) == "periodic / length (7 of 9), walls / overlap (7 of 9)"
+    assert v["mf_nl_rows"] == [{"name": "periodic / length", "k": 2, "n": 3}]
+    assert [(r["name"], r["k"], r["n"]) for r in v["mf_resp_rows"]] == [("periodic / length", 7, 9), ("walls / overlap", 7, 9)]
     assert repr(v["mf_rows_total_words"]) == "six"
     assert model_tables.default_and_near(rows) == {"best_is_default": True, "default": "walls / contact_radius",
                                                    "near": [], "e_tol": 0.01}           # no e_mean_for_distance
     assert model_tables.default_and_near([])["best_is_default"] is None
     none = model_tables.model_form_values([])
-    assert repr(none["mf_best"]) == "none yet" and repr(none["mf_nl_rows"]) == "none"
+    assert none["mf_best"] is None and none["mf_nl_rows"] == []
     assert model_tables.default_and_near([_row("periodic", "length", 0.01)])["best_is_default"] is False
     near = {**_row("walls", "length", 0.004), "e_mean_for_distance": {"UC1": 0.75, "UC2": 0.78, "UC3": 0.80}}
     far = {**_row("walls", "overlap", 0.004), "e_mean_for_distance": {"UC1": 0.75, "UC2": 0.78, "UC3": 0.81}}
@@ -166,6 +166,10 @@ def test_counts_are_words_up_to_ten():
     from liqdem.studies import tables
     assert [tables.number(n) for n in (0, 3, 10, 11)] == ["no", "three", "ten", "11"]
     assert [tables.and_list(x) for x in ([], ["a"], ["a", "b"], [1, 2, 3])] == ["", "a", "a and b", "1, 2 and 3"]
+    assert [tables.counted(n, "seed", "seeds") for n in (0, 1, 3)] == ["no seeds", "one seed", "three seeds"]
+    rows = [{"name": "a", "k": 2, "n": 3}, {"name": "b", "k": 0, "n": 3}]
+    assert repr(tables.listing(rows, "{name} ({k} of {n})", "none")) == "a (2 of 3), b (0 of 3)"
+    assert repr(tables.listing([], "{name}", "none yet", sep="; ")) == "none yet"
 
 
 def test_the_rolling_limit_s_numbers_and_the_defaults_the_text_quotes():

@@ -115,9 +115,10 @@ def mean_cov_figure(rob: xr.Dataset):
     return fig
 
 
-def resistance_figure(csr: xr.Dataset, stale: bool = False):
+def resistance_figure(csr: xr.Dataset, note: str = ""):
     """CSR against N_L per seed (open ▷: not liquefied when stopped, at the cycles run), the median of the
-    liquefied seeds and the paper's point (N = 9 at CSR 0.3); ``stale`` says so in the title."""
+    liquefied seeds and the paper's point (N = 9 at CSR 0.3); ``note``, the chapter's words, is a second line
+    of the title (a file made with another configuration than the default)."""
     import matplotlib.pyplot as plt
     fig, ax = plt.subplots(figsize=FIGSIZE)
     n, run, x = csr["n_liq"].values, csr["cycles_run"].values, csr["csr"].values
@@ -133,7 +134,7 @@ def resistance_figure(csr: xr.Dataset, stale: bool = False):
     ax.set_xscale("log")
     ax.set(xlabel="cycles to initial liquefaction N_L", ylabel="CSR = q_amp / (2 p'₀)",
            title="UC1-cyclic: liquefaction resistance (open ▷: not liquefied when stopped)"
-                 + ("\nmade with another configuration than the default" if stale else ""))
+                 + (f"\n{note}" if note else ""))
     ax.plot([9], [0.3], "*", color="k", ms=14, mfc="none", label="the paper (N = 9 at CSR 0.3)")
     ax.legend(loc="best", fontsize=9)
     return fig

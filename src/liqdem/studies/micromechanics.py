@@ -23,14 +23,15 @@ BINS = np.linspace(0, 5, 26)
 
 def headline(hist: dict, ens: dict) -> dict:
     """The summary box's numbers: ``m_build`` (force-trend claims reproduced by this build), ``m_scale``,
-    and per ensemble ``name`` of ``ens`` ``m_<name>``: "UC3 k of n seeds; …" per force-trend claim in it,
-    "not run yet" without the file."""
+    and per ensemble ``name`` of ``ens`` ``m_<name>``: per force-trend claim in it {"test", "k", "n"} (the
+    claim reproduced in k of n seeds; none without the file), for the chapter to list
+    (:func:`liqdem.studies.tables.listing`)."""
     here = {r.claim_id: r.outcome for r in claims.evaluate(hist)}
     out = {"m_build": sum(here[c] == "reproduced" for c in FORCE_CLAIMS), "m_scale": Plain(hist["UC1"].attrs["scale"])}
     for name, ds in ens.items():
         col = column(ds)
-        out[f"m_{name}"] = Plain("; ".join(f"{c.removesuffix('-force-trends')} {col[c]['reproduced']} of "
-                                           f"{col[c]['decided']} seeds" for c in FORCE_CLAIMS if c in col) or "not run yet")
+        out[f"m_{name}"] = [{"test": c.removesuffix("-force-trends"), "k": col[c]["reproduced"], "n": col[c]["decided"]}
+                            for c in FORCE_CLAIMS if c in col]
     return out
 
 

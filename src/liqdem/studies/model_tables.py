@@ -42,15 +42,16 @@ def contact_radius_lever(uc1: xr.Dataset) -> dict:
             "ratio_radius": mu_r * rstar / (mu_r * a), "length_over_R": ROLLING_LENGTH / rstar}
 
 
-def _listing(rows: list[dict], key: str) -> Plain:
-    return Plain(", ".join(f"{study.name(r)} ({r[key][0]} of {r[key][1]})" for r in rows) or "none")
+def _listing(rows: list[dict], key: str) -> list[dict]:
+    return [{"name": study.name(r), "k": r[key][0], "n": r[key][1]} for r in rows]
 
 
 def model_form_values(study_rows: list[dict]) -> dict:
     """The model-form study's summary: ``mf_rows_done`` and ``mf_rows_complete`` (:func:`study.counts`) of
     ``mf_rows_total`` (boundaries × readings), ``mf_best`` and ``mf_best_distance`` (the :func:`study.closest`
-    row and its distance, 'none yet' / '–' without one), ``mf_nl_rows`` and ``mf_resp_rows`` (the rows of
-    :func:`study.best_on_n_l` and :func:`study.best_on_responses`, 'name (k of n)' listings),
+    row and its distance; None / '–' without one), ``mf_nl_rows`` and ``mf_resp_rows`` (the rows of
+    :func:`study.best_on_n_l` and :func:`study.best_on_responses`, each {"name", "k", "n"}: k of n met, for
+    the chapter to list, :func:`liqdem.studies.tables.listing`),
     and ``mf_rows_total_words`` ('six'); whether that row is today's default and which rows come near the
     paper's e: :func:`default_and_near`."""
     done, complete = study.counts(study_rows)
@@ -58,7 +59,7 @@ def model_form_values(study_rows: list[dict]) -> dict:
     return {"mf_rows_done": done, "mf_rows_complete": complete,
             "mf_rows_total": len(study.BOUNDARIES) * len(study.STUDY_LEVER_ARMS),
             "mf_rows_total_words": Plain(number(len(study.BOUNDARIES) * len(study.STUDY_LEVER_ARMS))),
-            "mf_best": Plain("none yet" if best is None else study.name(best)),
+            "mf_best": None if best is None else Plain(study.name(best)),
             "mf_best_distance": Plain("–" if best is None else f"{best['distance']:.3f}"),
             "mf_nl_rows": _listing(study.best_on_n_l(study_rows), "n_l_within"),
             "mf_resp_rows": _listing(study.best_on_responses(study_rows), "response_matches")}

@@ -76,9 +76,8 @@ def headline(rob: xr.Dataset) -> dict:
             "b_nl": Plain(" / ".join("–" if x is None else str(x) for x in outcomes.n_l(rob)))}
 
 
-def _claims_listing(counts: dict, n_seeds: int, keep) -> Plain:
-    names = [cid for cid, k in counts.items() if keep(k)]
-    return Plain(", ".join(f"{c} ({counts[c]} of {n_seeds})" for c in names) or "none")
+def _claims_listing(counts: dict, n_seeds: int, keep) -> list[dict]:
+    return [{"name": cid, "k": k, "n": n_seeds} for cid, k in counts.items() if keep(k)]
 
 
 def spread(rob: xr.Dataset, column: dict | None = None) -> dict:
@@ -89,7 +88,8 @@ def spread(rob: xr.Dataset, column: dict | None = None) -> dict:
     the seeds over the three samples; ``n_swapped`` the seeds in which UC2 came out looser than UC3;
     ``uc1_qmax_lo``/``_hi`` the range of UC1's largest q over the seeds (kPa) and ``uc23_q_lo``/``_hi``
     that of UC2's and UC3's peaks; ``claims_every``/``_some``/``_never`` the claims reproduced (today's
-    criteria, :func:`outcomes.column`) in every, some and no seed, 'claim (k of n)' listings."""
+    criteria, :func:`outcomes.column`) in every, some and no seed, each claim {"name", "k", "n"} (k of n
+    seeds), for the chapter to list (:func:`liqdem.studies.tables.listing`)."""
     nl = rob["cyc_initial_liquefaction_cycle"].values
     o = rob["claim_outcome"].values
     ev = rob["void_ratio_before_shear"]

@@ -14,7 +14,6 @@ import xarray as xr
 
 from ..claims.responses import LETTER, PAPER_RESPONSE, RESPONSES
 from .ensemble import OUTCOME_SYMBOL
-from .tables import number
 from .figures import Plain, seed_span
 from .study import PAPER_E, fmt_seeds
 
@@ -151,19 +150,14 @@ def wall_time_rows(size: xr.Dataset) -> list[list]:
     return rows
 
 
-def seeds(n: int) -> str:
-    """'five seeds', 'one seed'."""
-    return f"{number(n)} seed{'s' if n != 1 else ''}"
-
-
 def seed_counts(size: xr.Dataset) -> dict:
     """The seeds each scale of the size check ran (a seed counts when any test ran in it):
-    ``size_nseeds_<scale>`` ('five seeds', 'one seed') and ``size_seedlist_<scale>`` ('1–5', '1')."""
+    ``size_nseeds_<scale>`` (how many, for the chapter to word) and ``size_seedlist_<scale>`` ('1–5', '1')."""
     out = {}
     for sc in (str(x) for x in size["scale"].values):
         ran = np.isfinite(size["void_ratio_before_shear"].sel(scale=sc).values).any(axis=0)
         got = [int(x) for x, ok in zip(size["seed"].values, ran) if ok]
-        out[f"size_nseeds_{sc}"] = Plain(seeds(len(got)))
+        out[f"size_nseeds_{sc}"] = len(got)
         out[f"size_seedlist_{sc}"] = Plain(seed_span(got))
     return out
 

@@ -66,6 +66,12 @@ def counted(n: int, one: str, many: str) -> str:
     return f"{number(n)} {one if n == 1 else many}"
 
 
+def listing(items, template: str, empty: str, sep: str = ", ") -> Plain:
+    """Items (dicts) as a chapter lists them: each ``template`` filled with an item's fields, joined by ``sep``;
+    ``empty`` where there are none (``listing(rows, "{name} ({k} of {n})", "none")``)."""
+    return Plain(sep.join(template.format(**x) for x in items) or empty)
+
+
 def and_list(items) -> str:
     """Items as the chapters list them in prose: "a", "a and b", "a, b and c"; "" for none."""
     items = [str(x) for x in items]
