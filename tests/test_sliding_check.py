@@ -224,9 +224,10 @@ def test_book_values_of_a_hand_made_check():
     assert str(v["sc_s_roll"]) == "77.0" and str(v["sc_liq_UC2"]) == "1.0" and str(v["sc_commit"]) == "0123456789"
     assert sb.book_values(_made(shift=0.05))["case"] == "differ"
     assert sb.book_values(_made(roll=0.30))["case"] == "agree"
-    line = str(sb.verification(_made(), "3"))
-    assert "shared 3-sphere" in line and "YADE 2023.02a-1" in line and "agree within 1.0 points (allowed: 3)" in line
-    assert "differ by up to" in str(sb.verification(_made(shift=0.05), "3"))
+    case, values = sb.verification(_made(), "3")
+    assert case == "agree" and values["pack_n"] == "3" and str(values["sc_yade"]) == "2023.02a-1"
+    assert str(values["sc_max_diff"]) == "1.0" and str(values["sc_agree"]) == "3"
+    assert sb.verification(_made(shift=0.05), "3")[0] == "differ"
 
 
 def test_tables_of_a_hand_made_check():

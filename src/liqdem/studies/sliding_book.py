@@ -239,16 +239,10 @@ def pack_values(path) -> dict:
                 sc_pack_p=Plain(f"{sum(head['stress_xx_yy_zz_Pa']) / 3e3:.0f}"))
 
 
-def verification(d: dict, pack_n) -> Plain:
-    """The model chapter's line on the comparison with YADE (its section *Verification*), in the words of
-    :func:`book_values`'s case: how far liqdem's fraction of sliding contacts on the shared case of
-    ``pack_n`` spheres lies from YADE's, against :data:`AGREE_POINTS`."""
+def verification(d: dict, pack_n) -> tuple[str, dict]:
+    """What the model chapter's *Verification* says of the comparison with YADE: (case, values), the case
+    ``"differ"`` (liqdem's fraction of sliding contacts on the shared case lies further from YADE's than
+    :data:`AGREE_POINTS` somewhere) or ``"agree"``; the values those of :func:`book_values` and ``pack_n``,
+    the number of spheres of the shared packing."""
     r = book_values(d)
-    v = r["values"]
-    head = (f"the fraction of sliding contacts of a shared {pack_n}-sphere periodic packing, sheared at constant "
-            f"volume by liqdem and by YADE {v['sc_yade']} (the same Hertz–Mindlin law)")
-    if r["case"] == "differ":
-        return Plain(f"{head}: the two differ by up to {v['sc_max_diff']} points, more than the {v['sc_agree']} "
-                     "points allowed")
-    return Plain(f"{head}: the two agree within {v['sc_max_diff']} points (allowed: {v['sc_agree']}) at every strain, "
-                 f"tolerance and variant while p′ lasts, within {v['sc_roll_diff']} points with Table 1's rolling spring")
+    return ("differ" if r["case"] == "differ" else "agree"), {**r["values"], "pack_n": pack_n}
