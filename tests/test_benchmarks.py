@@ -125,3 +125,15 @@ def test_the_step_checks_on_the_committed_files():
     assert [r[-1] for r in conv["rows"]] == [dt_check.reading(c) for c in dt_check.compare(dt_check.rows(f["dt"]))]
     assert step_checks.pooled_uc3(None, None, None, None, {}) == (None, {})
     assert isinstance(step_checks.failures(), list)
+
+
+def test_the_time_to_solution_records_give_their_dates_and_cores():
+    v = bm.record_dates({"tts": {"date_utc": "2026-12-18T11:49:17Z", "nproc": 2, "stages": [{"stage": "a", "wall_s": 1.0}]},
+                         "tried": None})
+    assert {k: repr(x) for k, x in v.items()} == {"tts_date": "2026-12-18", "tts_nproc": "2", "tried_date": "–",
+                                                   "tried_nproc": "–"}
+    committed = bm.load(bench_dir())
+    v = bm.record_dates(committed)
+    assert repr(v["tts_date"]) == committed["tts"]["date_utc"][:10]
+    assert repr(v["tried_date"]) == committed["tried"]["date_utc"][:10]
+    assert repr(v["tts_nproc"]) == str(committed["tts"]["nproc"])

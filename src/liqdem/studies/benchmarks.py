@@ -234,3 +234,12 @@ def clean_run(tts: dict | None) -> dict:
             "tts_threads": Plain(" / ".join(map(str, threads)) or "–"), "tts_first": Plain(first),
             "tts_first_s": float(stages[0]["wall_s"]),
             "tts_first_others": Plain(f"{min(others):.0f}–{max(others):.0f}" if others else "–")}
+
+
+def record_dates(b: dict) -> dict:
+    """The day (UTC) and the cores of the two time-to-solution records of ``b`` (:func:`load`), by glue
+    name: ``tts_date`` and ``tts_nproc`` of the default's run, ``tried_date`` and ``tried_nproc`` of the
+    trial at the larger step; "–" where a record is missing."""
+    tts, tried = clean_run(b.get("tts")), clean_run(b.get("tried"))
+    return {"tts_date": tts["tts_date"], "tts_nproc": tts["tts_nproc"],
+            "tried_date": tried["tts_date"], "tried_nproc": tried["tts_nproc"]}
