@@ -55,6 +55,16 @@ def test_cost_rows_take_seed_medians_and_the_paper_stages():
     assert rows[0][3] == f"{np.median(prep):.0f}" and len(header) == 6
 
 
+def test_the_cyclic_share_is_of_the_scales_that_ran_it():
+    size = load_beyond("size.nc")
+    tts = {"stages": [{"stage": "prepare UC1", "wall_s": 120.0}, {"stage": "test UC1", "wall_s": 300.0},
+                      {"stage": "test UC1-cyclic", "wall_s": 980.0}]}
+    mins = ref.cost_minutes(size, tts)
+    assert mins["paper"] == pytest.approx((2.0, 5.0, 980 / 60)) and np.isnan(mins["ci"][2])
+    quick = 100 * mins["quick"][2] / sum(mins["quick"])
+    assert repr(ref.cyclic_share(size, tts)) == "–".join(sorted({f"{round(quick)}", "70"}, key=float)) + " %"
+
+
 @pytest.fixture
 def close_figures():
     import matplotlib.pyplot as plt

@@ -112,3 +112,16 @@ def test_the_registry_rows_and_the_details_of_each_result():
     assert [r for r in rows if r[0] == "fn-tracks-p-over-Z"][0][1].endswith(" (+ samples)")
     lines = status_tables.details([_result("UC3-force-trends", "partly", n=3, trend=[1, 2], r=0.5)])
     assert lines == ["≈ UC3-force-trends: partly", "    n: 3", "    r: 0.5"]
+
+
+def test_the_default_calibration_is_named_by_its_record(monkeypatch):
+    from liqdem import presets
+    from liqdem.studies.tables import number
+    rec = presets.CALIBRATIONS[(presets.DEFAULT_BOUNDARY, presets.ROLLING_LEVER_ARM)]["row"]
+    v = {k: repr(x) for k, x in status_tables.default_calibration().items()}
+    n = len(rec["seeds"])
+    assert v == {"dc_seeds": f"{number(n)} seed{'s' if n != 1 else ''}",
+                 "dc_scale": rec["scale"], "dc_n_particles": status_tables.particles(presets.SCALES[rec["scale"]])}
+    assert status_tables.particles(13528) == "13 528" and status_tables.particles(4000) == "4000"
+    monkeypatch.setattr(presets, "CALIBRATIONS", {})
+    assert {repr(x) for x in status_tables.default_calibration().values()} == {"–"}

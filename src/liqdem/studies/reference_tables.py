@@ -16,7 +16,7 @@ import numpy as np
 import xarray as xr
 
 from .sources import repo_root
-from .tables import short_commit
+from .tables import Plain, short_commit
 
 APPLIES = {"all": "every test", "monotonic": "UC1–UC3", "cyclic": "UC1-cyclic"}
 GRID_DIMS = ("seed", "test", "scale", "lever_arm", "boundary", "initial_solid_fraction", "run")
@@ -40,26 +40,42 @@ def knob_rows() -> tuple[list[list[str]], list[str]]:
     return rows, ["knob: Python (presets.case) / command line / campaign", "range", "applies to", "meaning"]
 
 
-def cost_rows(size: xr.Dataset, tts: dict) -> tuple[list[list[str]], list[str]]:
-    """Minutes per scale of the three preparations, the three monotonic tests and UC1-cyclic: the seed
-    medians of ``size.nc`` at ci and quick scale (one thread) and the stages of the paper-scale
-    ``make data`` record ``tts`` (two threads)."""
-    from ..presets import SCALES
-    rows = []
+def cost_minutes(size: xr.Dataset, tts: dict) -> dict[str, tuple[float, float, float]]:
+    """{scale: (three preparations, three monotonic tests, UC1-cyclic)} in minutes: the seed medians of
+    ``size.nc`` at ci and quick scale (one thread; NaN for a test not run) and the stages of the
+    paper-scale ``make data`` record ``tts`` (two threads)."""
+    out = {}
     for sc in ("ci", "quick"):
         d = size.sel(scale=sc)
-        prep = d["preparation_wall_s"].sum("size_test").values / 60
-        mono = d["test_wall_s"].sum("size_test").values / 60
         cyc = d["cyclic_test_wall_s"].values / 60
-        rows.append([sc, f"{SCALES[sc]}", "1", f"{np.median(prep):.0f}", f"{np.median(mono):.0f}",
-                     f"{np.nanmedian(cyc):.0f}" if np.isfinite(cyc).any() else "–"])
+        out[sc] = (float(np.median(d["preparation_wall_s"].sum("size_test").values / 60)),
+                   float(np.median(d["test_wall_s"].sum("size_test").values / 60)),
+                   float(np.nanmedian(cyc)) if np.isfinite(cyc).any() else float("nan"))
     st = tts["stages"]
-    prep = sum(x["wall_s"] for x in st if x["stage"].startswith("prepare")) / 60
-    mono = sum(x["wall_s"] for x in st if x["stage"].startswith("test UC") and "cyclic" not in x["stage"]) / 60
-    cyc = sum(x["wall_s"] for x in st if "cyclic" in x["stage"]) / 60
-    rows.append(["paper", f"{SCALES['paper']}", "2", f"{prep:.0f}", f"{mono:.0f}", f"{cyc:.0f}"])
+    out["paper"] = (sum(x["wall_s"] for x in st if x["stage"].startswith("prepare")) / 60,
+                    sum(x["wall_s"] for x in st if x["stage"].startswith("test UC") and "cyclic" not in x["stage"]) / 60,
+                    sum(x["wall_s"] for x in st if "cyclic" in x["stage"]) / 60)
+    return out
+
+
+def cost_rows(size: xr.Dataset, tts: dict) -> tuple[list[list[str]], list[str]]:
+    """Minutes per scale of the three preparations, the three monotonic tests and UC1-cyclic
+    (:func:`cost_minutes`)."""
+    from ..presets import SCALES
+    rows = [[sc, f"{SCALES[sc]}", "2" if sc == "paper" else "1", *(f"{m:.0f}" if np.isfinite(m) else "–" for m in mins)]
+            for sc, mins in cost_minutes(size, tts).items()]
     return rows, ["scale", "particles", "threads", "three preparations (min)", "three monotonic tests (min)",
                   "UC1-cyclic (min)"]
+
+
+def cyclic_share(size: xr.Dataset, tts: dict) -> Plain:
+    """UC1-cyclic's share of the total minutes of :func:`cost_minutes`, over the scales that ran it, as
+    the chapter writes it: '46–49 %' (one value: '49 %'); '–' where no scale ran it."""
+    shares = [100 * c / (p + m + c) for p, m, c in cost_minutes(size, tts).values() if np.isfinite(c)]
+    if not shares:
+        return Plain("–")
+    lo, hi = round(min(shares)), round(max(shares))
+    return Plain(f"{lo} %" if lo == hi else f"{lo}–{hi} %")
 
 
 def data_file_rows(d) -> tuple[list[list], list[str]]:

@@ -128,11 +128,31 @@ def runs(ds: xr.Dataset) -> dict:
             "lacking": [(t, v) for t, v in per_test.items() if len(v) < n]}
 
 
+def particles(n: int) -> str:
+    """A count of particles as the book writes it: '4000', '13 528' (a space between thousands from five
+    digits on)."""
+    return f"{n:,}".replace(",", " ") if n >= 10000 else str(n)
+
+
 def scale_sizes() -> dict:
-    """``n_particles_<scale>`` of every scale (:data:`liqdem.presets.SCALES`) as the book writes them: '4000',
-    '13 528' (a space between thousands from five digits on)."""
+    """``n_particles_<scale>`` of every scale (:data:`liqdem.presets.SCALES`) as the book writes them
+    (:func:`particles`)."""
     from ..presets import SCALES
-    return {f"n_particles_{k}": Plain(f"{n:,}".replace(",", " ") if n >= 10000 else str(n)) for k, n in SCALES.items()}
+    return {f"n_particles_{k}": Plain(particles(n)) for k, n in SCALES.items()}
+
+
+def default_calibration() -> dict:
+    """What the μ_prep calibration record of the default row (:data:`liqdem.presets.CALIBRATIONS` at
+    ``DEFAULT_BOUNDARY`` / ``ROLLING_LEVER_ARM``) ran on, by glue name: ``dc_seeds`` ('three seeds'),
+    ``dc_scale`` ('quick') and ``dc_n_particles`` (that scale's particles, '4000'); "–" without a record."""
+    from .. import presets
+    from .size_tables import seeds
+    rec = presets.CALIBRATIONS.get((presets.DEFAULT_BOUNDARY, presets.ROLLING_LEVER_ARM))
+    if not rec:
+        return {"dc_seeds": Plain("–"), "dc_scale": Plain("–"), "dc_n_particles": Plain("–")}
+    scale = rec["row"]["scale"]
+    return {"dc_seeds": Plain(seeds(len(rec["row"]["seeds"]))), "dc_scale": Plain(scale),
+            "dc_n_particles": Plain(particles(presets.SCALES[scale]))}
 
 
 def build_counts(results) -> dict:
