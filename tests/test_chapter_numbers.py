@@ -179,6 +179,11 @@ def test_micromechanics_headline_on_a_rebuilt_ensemble(hist, monkeypatch):
     assert repr(v["m_quick"]) == "not run yet"
 
 
+def test_the_force_trend_claims_are_the_registry_s_trend_claims():
+    assert micro.FORCE_CLAIMS == ("UC3-force-trends", "UC2-force-trends", "UC1-force-trends", "UC1-cyclic-force-trends")
+    assert {k: repr(x) for k, x in micro.force_claim_count().items()} == {"m_n": "4", "m_n_words": "four"}
+
+
 def test_strong_network_counts_and_shares():
     ds = xr.Dataset({"snapshot_offset": ("snapshot", [0]), "snapshot_record": ("snapshot", [0]),
                      "contact_i": ("c", [0, 1, 2, 3]), "contact_j": ("c", [1, 2, 3, 0]),

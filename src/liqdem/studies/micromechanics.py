@@ -16,7 +16,8 @@ from .paper_size import yield_rotation
 from .sources import MONOTONIC, TESTS
 from .tables import Plain
 
-FORCE_CLAIMS = ("UC3-force-trends", "UC2-force-trends", "UC1-force-trends", "UC1-cyclic-force-trends")
+FORCE_CLAIMS = tuple(c.claim_id for c in claims.REGISTRY if isinstance(c, claims.TrendClaim))
+"""The force-trend claims of the registry (its before/after trend claims), in registry order."""
 BINS = np.linspace(0, 5, 26)
 """Bins of f_n/⟨f_n⟩ for the force distributions."""
 
@@ -32,6 +33,13 @@ def headline(hist: dict, ens: dict) -> dict:
         out[f"m_{name}"] = Plain("; ".join(f"{c.removesuffix('-force-trends')} {col[c]['reproduced']} of "
                                            f"{col[c]['decided']} seeds" for c in FORCE_CLAIMS if c in col) or "not run yet")
     return out
+
+
+def force_claim_count() -> dict:
+    """How many force-trend claims the chapter covers (:data:`FORCE_CLAIMS`), by glue name: ``m_n`` ('4') and
+    ``m_n_words`` ('four')."""
+    from .tables import number
+    return {"m_n": Plain(str(len(FORCE_CLAIMS))), "m_n_words": Plain(number(len(FORCE_CLAIMS)))}
 
 
 def density(fn: np.ndarray, bins: np.ndarray = BINS) -> np.ndarray:
