@@ -169,6 +169,33 @@ def test_the_paper_size_preparation_against_the_committed_files():
     assert len(c["phi0"]) == len(c["global"]["UC3"]) == len(c["shells"])
 
 
+def test_the_phi0_profile_is_read_from_the_curve():
+    runs = ps.load(beyond_dir())
+    curve = runs["phi0"]
+    v = {k: repr(x) for k, x in pp.phi0_profile(curve).items()}
+    phis = [float(x) for x in curve["initial_solid_fraction"].values]
+    assert v["pp_phi0_all"] == pp._list(phis)
+    e = {k: curve[f"void_ratio_interior_{k}"].where(curve["status"] == 0).mean("seed") for k in ("2d50", "3d50", "4d50")}
+    both = xr.concat(list(e.values()), "inset")
+    spread = (both.max("inset") - both.min("inset")).max("test").squeeze()
+    assert v["pp_inset_spreads"].split(", ")[0] == f"{float(spread.isel(initial_solid_fraction=0)):.3f}"
+    assert v["pp_flat_phi0"] == f"{phis[int(np.argmin(spread.values))]:g}"
+    g = curve["void_ratio_before_shear"].where(curve["status"] == 0).mean("seed") - e["3d50"]
+    assert v["pp_wall_gaps"].endswith(f" and {float(g.max('test').squeeze().isel(initial_solid_fraction=-1)):.3f}")
+    lo, hi = (int(x) for x in v["pp_dense_shell"].split("–"))
+    assert 0 <= lo < hi <= curve.sizes["shell"]
+    assert {repr(x) for x in pp.phi0_profile(None).values()} == {"–"}
+
+
+def test_the_tables_headers_name_the_data_they_show():
+    runs = ps.load(beyond_dir())
+    n = int(runs["phi0_paper"]["n_particles"].max())
+    assert pp.paper_header(runs["phi0_paper"])[2] == "global e, " + f"{n:,}".replace(",", " ")
+    assert pp.rest_header(runs["phi0"], runs["rest"], runs["steps"])[2] == f"e (mean of {runs['rest'].sizes['seed']} seeds)"
+    assert pp.rest_header(runs["phi0"], runs["rest"].isel(seed=[0]), runs["steps"])[2] == "e (seed mean)"
+    assert pp.rest_phi0(runs["rest"]) == 0.4 and pp.paper_header(None)[2] == "global e, –"
+
+
 def test_the_paper_s_preparation_campaigns_are_quoted_from_their_specs(tmp_path):
     from liqdem.campaign.spec import load_spec
     d = beyond_dir().parents[1] / "campaigns"

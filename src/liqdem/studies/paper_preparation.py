@@ -16,15 +16,17 @@ from .. import presets
 from . import paper_size as ps
 from .paper_values import E as PAPER_E, e_text
 from .sources import MONOTONIC
-from .tables import Plain, seed_span
+from .tables import Plain, and_list, seed_span
 
 MISSING = "– (paper_size_phi0_paper not run yet)"
 PHI0_HEADER = ["φ0", "sample", "global e (mean ± sd)", "inset 2 d50", "inset 3 d50", "inset 4 d50", "the paper",
                "responses per seed"]
-PAPER_HEADER = ["sample", "φ0", "global e, 13 528", "quick − 13 528", "inset 3 d50, 13 528", "quick − 13 528 ",
+PAPER_HEADER = ["sample", "φ0", "global e, {n}", "quick − {n}", "inset 3 d50, {n}", "quick − {n} ",
                 "the paper", "rearrangement steps"]
-REST_HEADER = ["sample", "rest criterion (rms speed / walls' speed)", "e (mean of 3 seeds)",
+"""The header of :func:`at_paper_size`'s rows, ``{n}`` the paper-size runs' particles (:func:`paper_header`)."""
+REST_HEADER = ["sample", "rest criterion (rms speed / walls' speed)", "e ({seeds})",
                "change from ratio 1 (± s.e.)"]
+"""The header of :func:`rest_rows`, ``{seeds}`` the seeds its means are over (:func:`rest_header`)."""
 PAPER_SAMPLES = ("UC1", "UC3")
 """The samples prepared at the paper's size on the φ0 curve."""
 
@@ -85,6 +87,37 @@ def phi0_rows(curve) -> tuple[list[list[str]], dict]:
     return rows, {"flow_phi0": ", ".join(flows), "flows": bool(flows)}
 
 
+def phi0_profile(curve) -> dict:
+    """How flat the φ0 curve's interior is and how far the global e lies above it, per φ0 of the curve,
+    by glue name: ``pp_phi0_all`` ('0.3, 0.4, 0.5 and 0.6'), ``pp_inset_spreads`` (the largest over the
+    samples of the range of the seed-mean e inset 2, 3 and 4 d50, three decimals, 'a, b, c and d'),
+    ``pp_flat_phi0`` (the φ0 of the smallest of those ranges), ``pp_wall_gaps`` (the largest over the
+    samples of the seed-mean global e − the one inset 3 d50) and ``pp_dense_shell``, where the densest
+    shell of each sample lies at the lowest φ0, in d50 from the walls ('2–3': shells of 1 d50, the wall
+    shell left out); "–" without the file."""
+    if curve is None:
+        return {k: Plain("–") for k in ("pp_phi0_all", "pp_inset_spreads", "pp_flat_phi0", "pp_wall_gaps",
+                                        "pp_dense_shell")}
+    cands = ps.candidates(curve)
+    spreads, gaps = [], []
+    for r in cands:
+        insets = {s: [ps.seed_mean(e[k]) for k in ("2d50", "3d50", "4d50")] for s, e in r["e"].items()}
+        spreads.append(max(max(v) - min(v) for v in insets.values()))
+        gaps.append(max(ps.seed_mean(e["global"]) - ps.seed_mean(e["3d50"]) for e in r["e"].values()))
+    return {"pp_phi0_all": Plain(_list(r["phi0"] for r in cands)),
+            "pp_inset_spreads": Plain(and_list(f"{x:.3f}" for x in spreads)),
+            "pp_flat_phi0": Plain(f"{cands[int(np.argmin(spreads))]['phi0']:g}"),
+            "pp_dense_shell": Plain(_dense_shell(curve, cands[0]["phi0"], list(cands[0]["e"]))),
+            "pp_wall_gaps": Plain(and_list(f"{x:.3f}" for x in gaps))}
+
+
+def _dense_shell(curve, phi0: float, samples) -> str:
+    """'a–b': the span in d50 from the walls of the densest shell (after the wall shell) of each sample at ``phi0``."""
+    shells = curve["shell"].values
+    dense = [int(shells[1 + np.nanargmin(ps.profile(curve, s, initial_solid_fraction=phi0)[0][1:])]) for s in samples]
+    return f"{min(dense) - 1}–{max(dense)}"
+
+
 def phi0_curves(curve) -> dict:
     """The curve for its figure: ``phi0`` (the φ0 values), ``global`` and ``inset3`` ({sample: seed means
     of e per φ0}), ``shells`` ([(φ0, mean shell e of UC3 from the walls inward)])."""
@@ -125,16 +158,38 @@ def at_paper_size(curve, big) -> tuple[list[list[str]] | None, dict]:
     return rows, values
 
 
+def paper_header(big) -> list[str]:
+    """:data:`PAPER_HEADER` with the particles of the paper-size runs ``big`` (as the book writes them;
+    '–' without the file)."""
+    from .status_tables import particles
+    n = "–" if big is None else particles(int(np.nanmax(big["n_particles"].values)))
+    return [h.format(n=n) for h in PAPER_HEADER]
+
+
+def rest_header(curve, rest, steps) -> list[str]:
+    """:data:`REST_HEADER` with the seeds of :func:`rest_rows`' means: 'mean of 3 seeds' where the three
+    files have the same seeds, 'seed mean' otherwise."""
+    got = [tuple(int(s) for s in ds["seed"].values) for ds in (curve, rest, steps) if ds is not None]
+    n = len(got[0]) if got and len(set(got)) == 1 else None
+    return [h.format(seeds="seed mean" if n is None else f"mean of {n} seed{'s' if n != 1 else ''}") for h in REST_HEADER]
+
+
+def rest_phi0(rest) -> float:
+    """The φ0 the rest campaign ran at (its spec's override)."""
+    import json
+    return float(json.loads(rest.attrs["campaign_spec"])["overrides"]["initial_solid_fraction"])
+
+
 def rest_rows(curve, rest, steps) -> tuple[list[list[str]] | None, dict]:
-    """The rest criterion at φ0 = 0.4: a row per (sample, criterion) with the seed-mean e and its change
+    """The rest criterion at the φ0 of ``rest`` (:func:`rest_phi0`): a row per (sample, criterion) with the seed-mean e and its change
     from the default ratio 1 (± standard error), for the ratios of ``rest`` and the fixed steps of
     ``steps`` (``PreparationConfig.rearrange_steps``); and ``{"rest_steps": range of the rearrangement steps under the rest criterion}``.  None
     and "–" when a file is missing."""
     if curve is None or rest is None or steps is None:
         return None, {"rest_steps": Plain("–")}
-    rows = []
+    rows, phi = [], rest_phi0(rest)
     for s in PAPER_SAMPLES:
-        ref = curve["void_ratio_before_shear"].sel(test=s, initial_solid_fraction=0.4).values.ravel()
+        ref = curve["void_ratio_before_shear"].sel(test=s, initial_solid_fraction=phi).values.ravel()
         cells = {"1 (default of the paper's reading)": ref}
         for ratio in rest["rest_speed_ratio"].values:
             cells[f"{ratio:g}"] = rest["void_ratio_before_shear"].sel(test=s, rest_speed_ratio=ratio).values.ravel()
@@ -144,7 +199,7 @@ def rest_rows(curve, rest, steps) -> tuple[list[list[str]] | None, dict]:
             rows.append([s, name, f"{np.mean(v):.4f}", f"{np.mean(d):+.4f} ± {np.std(d, ddof=1) / np.sqrt(d.size):.4f}"
                          if name[0] != "1" else "–"])
     n_rest = np.concatenate([rest["rearrangement_steps"].values.ravel(),
-                             curve["rearrangement_steps"].sel(initial_solid_fraction=0.4).values.ravel()])
+                             curve["rearrangement_steps"].sel(initial_solid_fraction=phi).values.ravel()])
     return rows, {"rest_steps": Plain(f"{np.nanmin(n_rest):,.0f} to {np.nanmax(n_rest):,.0f}")}
 
 
