@@ -66,6 +66,10 @@ def test_size_offsets_are_quick_minus_paper_scale_walled_e_per_seed():
         extra["void_ratio"].values[unmatched[0]] += 1.0
         off3 = sc.size_offsets(ds, extra, "contact_radius")
         assert abs(off3["UC2"] - off2["UC2"]) < 0.1
+        assert 10 ** 6 not in sc.size_offset_seeds(ds, extra, "contact_radius")
+    got = sc.size_offset_seeds(ds, checks, "contact_radius")
+    assert got == sorted(set(got)) and set(got) <= quick_seeds
+    assert set(got) <= set(int(k) for k in checks["seed"].values[checks["group"].values == "paper_walls"])
     without = checks.isel(run=np.nonzero(checks["lever_arm"].values != "overlap")[0])
     with pytest.raises(ValueError, match="overlap"):     # a reading in the study without paper-scale samples
         sc.size_offsets(ds, without, "overlap")

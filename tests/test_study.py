@@ -206,3 +206,16 @@ def test_seed_span_writes_a_run_of_seeds_as_a_range_and_others_as_a_list():
     from liqdem.studies.figures import seed_span
     assert seed_span([3, 1, 2, 2]) == "1–3" and seed_span([1, 3, 7]) == "1 / 3 / 7"
     assert seed_span([4]) == "4" and seed_span([]) == "–"
+
+
+def test_the_study_s_cloud_is_what_its_files_ran_at(tmp_path):
+    import json
+    from pathlib import Path
+    from liqdem.presets import STUDY_CLOUD
+    beyond = Path(study.__file__).parents[3] / "book" / "data" / "beyond"
+    specs = [json.loads(xr.open_dataset(f).attrs["campaign_spec"])["overrides"] for f in beyond.glob("model_form_*.nc")]
+    assert study.clouds(beyond) == " / ".join(sorted({f"{s.get('initial_solid_fraction', STUDY_CLOUD):g}" for s in specs}))
+    assert study.clouds(tmp_path) == "–"
+    for name, over in (("a", {"initial_solid_fraction": 0.5}), ("b", {})):
+        xr.Dataset(attrs={"campaign_spec": json.dumps({"overrides": over})}).to_netcdf(tmp_path / f"model_form_{name}.nc")
+    assert study.clouds(tmp_path) == " / ".join(f"{x:g}" for x in sorted({0.5, STUDY_CLOUD}))

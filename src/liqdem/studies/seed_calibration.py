@@ -196,6 +196,17 @@ def size_offsets(study_ds, checks, lever_arm: str = "contact_radius") -> dict:
     """Per sample, mean quick-scale walled e − mean paper-scale walled e, both with the paper's μ_prep
     (``study_ds``: :func:`liqdem.studies.study.load`; ``checks``: ``preparation_checks.nc``), over the seeds both
     have.  The wall zone's share of the box shrinks with size, so this is positive."""
+    return {s: float(np.mean([q - p for q, p in pairs.values()]))
+            for s, pairs in _offset_pairs(study_ds, checks, lever_arm).items()}
+
+
+def size_offset_seeds(study_ds, checks, lever_arm: str = "contact_radius") -> list[int]:
+    """The seeds :func:`size_offsets` averages over (those of any sample), sorted."""
+    return sorted({k for pairs in _offset_pairs(study_ds, checks, lever_arm).values() for k in pairs})
+
+
+def _offset_pairs(study_ds, checks, lever_arm: str) -> dict[str, dict[int, tuple[float, float]]]:
+    """{sample: {seed: (quick-scale walled e, paper-scale walled e)}} over the seeds both have."""
     from .study import paper_scale_walls
     pw = paper_scale_walls(checks).get(lever_arm, {})
     if lever_arm not in study_ds["lever_arm"].values or not pw:
@@ -213,7 +224,7 @@ def size_offsets(study_ds, checks, lever_arm: str = "contact_radius") -> dict:
         if not common:
             raise ValueError(f"no seed of {s} ({lever_arm}) has both a quick and a paper-scale walled sample")
         paper = dict(zip(seeds_paper, pw[s]))
-        out[s] = float(np.mean([quick[k] - paper[k] for k in common]))
+        out[s] = {k: (quick[k], paper[k]) for k in common}
     return out
 
 

@@ -29,6 +29,8 @@ PAPER_E = {"UC1": TABLE1.void_ratio_uc1, "UC2": TABLE1.void_ratio_uc2, "UC3": TA
 PAPER_NL = 9
 """The paper's cycle of initial liquefaction of UC1-cyclic; the target band is ±2."""
 LEVER_ARM_ORDER = ("contact_radius", "overlap", "length", "radius")
+MIN_SEEDS = 3
+"""The seeds a row needs to be ranked: each sample at quick scale and, for walls, at the paper's size."""
 
 
 def load(beyond: Path | str):
@@ -41,6 +43,21 @@ def load(beyond: Path | str):
     ds = xr.concat(parts, dim="lever_arm", data_vars="all", coords="minimal", compat="override", join="outer")
     order = [a for a in LEVER_ARM_ORDER if a in ds["lever_arm"].values]
     return ds.sel(lever_arm=order, scale="quick")
+
+
+def clouds(beyond: Path | str) -> str:
+    """The solid fraction of the initial cloud the model-form campaign files of ``beyond`` ran at (their
+    specs' override, else the preparation's default), as few digits as it needs, '0.45'; 'a / b' where the
+    files differ; '–' without files."""
+    import json
+    import xarray as xr
+    from ..presets import STUDY_CLOUD
+    got = []
+    for f in sorted(Path(beyond).glob("model_form_*.nc")):
+        with xr.open_dataset(f) as ds:
+            over = json.loads(ds.attrs.get("campaign_spec", "{}")).get("overrides", {})
+        got.append(float(over.get("initial_solid_fraction", STUDY_CLOUD)))
+    return " / ".join(f"{x:g}" for x in sorted(set(got))) or "–"
 
 
 def paper_scale_walls(checks) -> dict:
@@ -148,10 +165,10 @@ def rows(ds, checks=None) -> list[dict]:
 
 
 def ranked(r: dict) -> bool:
-    """Whether a row takes part in the choice: its three samples ran for at least three seeds (and, for
-    walls, at the paper's size)."""
-    return (np.isfinite(r["distance"]) and min(int(np.isfinite(r[f"e_{s}"]).sum()) for s in SAMPLES) >= 3
-            and (r["distance_scale"] == "quick" or r.get("paper_scale_seeds", 0) >= 3))
+    """Whether a row takes part in the choice: its three samples ran for at least :data:`MIN_SEEDS` seeds
+    (and, for walls, at the paper's size)."""
+    return (np.isfinite(r["distance"]) and min(int(np.isfinite(r[f"e_{s}"]).sum()) for s in SAMPLES) >= MIN_SEEDS
+            and (r["distance_scale"] == "quick" or r.get("paper_scale_seeds", 0) >= MIN_SEEDS))
 
 
 def closest(study_rows: list[dict]) -> dict | None:
@@ -170,9 +187,10 @@ def _seeds_with(r: dict, key: str) -> int:
 
 
 def counts(study_rows: list[dict]) -> tuple[int, int]:
-    """(rows whose three samples ran for ≥ 3 seeds, of those the rows whose UC1-cyclic ran for ≥ 3 seeds)."""
-    done = [r for r in study_rows if r["run"] and min(_seeds_with(r, f"e_{s}") for s in SAMPLES) >= 3]
-    return len(done), sum(1 for r in done if _seeds_with(r, "n_l") >= 3)
+    """(rows whose three samples ran for ≥ :data:`MIN_SEEDS` seeds, of those the rows whose UC1-cyclic ran
+    for as many)."""
+    done = [r for r in study_rows if r["run"] and min(_seeds_with(r, f"e_{s}") for s in SAMPLES) >= MIN_SEEDS]
+    return len(done), sum(1 for r in done if _seeds_with(r, "n_l") >= MIN_SEEDS)
 
 
 def runner_up(study_rows: list[dict]) -> dict | None:
@@ -246,11 +264,11 @@ def _fmt_e(v) -> str:
 
 
 def _fmt_distance(r: dict) -> str:
-    """'0.025 (paper)'; a walled row with fewer than three paper-scale seeds is shown but not ranked."""
+    """'0.025 (paper)'; a walled row with fewer than :data:`MIN_SEEDS` paper-scale seeds is shown but not ranked."""
     if not np.isfinite(r["distance"]):
         return "–"
     k = r.get("paper_scale_seeds", 0)
-    if r["distance_scale"] == "paper" and k < 3:
+    if r["distance_scale"] == "paper" and k < MIN_SEEDS:
         return f"{r['distance']:.3f} (paper, {k} seed{'s' if k != 1 else ''}: not ranked)"
     return f"{r['distance']:.3f} ({r['distance_scale']})"
 
