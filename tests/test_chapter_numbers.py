@@ -165,6 +165,10 @@ def test_micromechanics_numbers():
     assert s["slide_UC1"] == pytest.approx(30.0) and s["roll_UC3"] == pytest.approx(20.0)
     assert repr(s["slide_start"]) == "10 %"
     assert float(repr(s["theta_y_radius"])) > float(repr(s["theta_y_cr"])) > 0
+    from liqdem.studies import sliding_book
+    lo, hi = (100 * x for x in sliding_book.BAND)  # the build's band is the sliding check's
+    assert repr(s["slide_band"]) == f"{lo:g}–{hi:g}"
+    assert repr(sliding_book.book_values(sliding_book.load())["values"]["sc_band"]) == f"{lo:g} and {hi:g}"
 
 
 def test_micromechanics_headline_on_a_rebuilt_ensemble(hist, monkeypatch):

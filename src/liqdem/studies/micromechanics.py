@@ -74,8 +74,8 @@ def coordination(hist: dict) -> dict:
 
 def sliding(hist: dict, lo: float = 2.0, hi: float = 10.0) -> dict:
     """The fractions of sliding and rolling-limited contacts: ``slide_<t>`` and ``roll_<t>``, each monotonic
-    test's mean % over shear strains ``lo``–``hi`` %; ``slide_start`` (UC1's sliding % before shear) and
-    the rolling yield rotations ``theta_y_cr`` and ``theta_y_radius`` (rad) of the contact-radius and
+    test's mean % over shear strains ``lo``–``hi`` % (``slide_band``, '2–10'); ``slide_start`` (UC1's sliding %
+    before shear) and the rolling yield rotations ``theta_y_cr`` and ``theta_y_radius`` (rad) of the contact-radius and
     radius readings."""
     out = {}
     for t in MONOTONIC:
@@ -86,5 +86,5 @@ def sliding(hist: dict, lo: float = 2.0, hi: float = 10.0) -> dict:
         out[f"roll_{t}"] = 100 * float(np.nanmean(ds["rolling_yield_fraction"].values[k]))
     k0 = hist["UC1"]["shear_strain"].values <= 0.0
     return {"theta_y_cr": Plain(f"{yield_rotation('contact_radius', 'ri_rj'):.1e}"),
-            "theta_y_radius": Plain(f"{yield_rotation('radius', 'ri_rj'):.1e}"), **out,
+            "theta_y_radius": Plain(f"{yield_rotation('radius', 'ri_rj'):.1e}"), **out, "slide_band": Plain(f"{lo:g}–{hi:g}"),
             "slide_start": Plain(f"{100 * np.nanmean(hist['UC1']['sliding_fraction'].values[k0]):.0f} %")}

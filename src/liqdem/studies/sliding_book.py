@@ -168,7 +168,7 @@ def _liquefaction(x: dict) -> tuple[float, float]:
 
 
 def book_values(d: dict) -> dict:
-    """{"values": the glued values (``sc_*``), "case": the verdict}: ``"spring"`` when the codes agree within
+    """{"values": the glued values (``sc_*``; ``sc_band``: :data:`BAND` in %, '2 and 10'), "case": the verdict}: ``"spring"`` when the codes agree within
     :data:`AGREE_POINTS` on every live record and every live fraction with Table 1's spring is above every
     one without rolling resistance; ``"agree"`` when they agree but the spring does not lift the fraction;
     ``"differ"`` when they do not agree."""
@@ -204,6 +204,7 @@ def book_values(d: dict) -> dict:
         sc_roll_undrained=_span([r["fractions"][TOLERANCE] for r in at(("rolling_paper",))]),
         sc_roll_drained=_span([r["fractions"][TOLERANCE] for r in at(("drained_rolling_paper",))]),
         sc_eps=Plain(_sci(float(TOLERANCE))), sc_near=Plain(_sci(float(NEAR))), sc_agree=Plain(f"{AGREE_POINTS:g}"),
+        sc_band=Plain(f"{100 * BAND[0]:g} and {100 * BAND[1]:g}"),
         sc_mu=Plain(f"{case0['mu']:g}"), sc_alpha=Plain(f"{case0['damping']:g}"), sc_dt=Plain(_sci(case0["dt"])),
         sc_relax=Plain(f"{case0['relax_steps']:d}"), sc_erate=Plain(f"{case0['erate']:g}"),
         sc_lateral=Plain(f"{case0['lateral_stress'] / 1e3:.0f}"), sc_every=Plain(f"{case0['rolling_every']:d}"),
