@@ -146,12 +146,12 @@ def default_calibration() -> dict:
     ``DEFAULT_BOUNDARY`` / ``ROLLING_LEVER_ARM``) ran on, by glue name: ``dc_seeds`` ('three seeds'),
     ``dc_scale`` ('quick') and ``dc_n_particles`` (that scale's particles, '4000'); "–" without a record."""
     from .. import presets
-    from .size_tables import seeds
+    from .tables import number
     rec = presets.CALIBRATIONS.get((presets.DEFAULT_BOUNDARY, presets.ROLLING_LEVER_ARM))
     if not rec:
         return {"dc_seeds": Plain("–"), "dc_scale": Plain("–"), "dc_n_particles": Plain("–")}
-    scale = rec["row"]["scale"]
-    return {"dc_seeds": Plain(seeds(len(rec["row"]["seeds"]))), "dc_scale": Plain(scale),
+    scale, n = rec["row"]["scale"], len(rec["row"]["seeds"])
+    return {"dc_seeds": Plain(f"{number(n)} seed{'s' if n != 1 else ''}"), "dc_scale": Plain(scale),
             "dc_n_particles": Plain(particles(presets.SCALES[scale]))}
 
 
