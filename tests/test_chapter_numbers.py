@@ -169,6 +169,10 @@ def test_micromechanics_numbers():
     assert s["slide_UC1"] == pytest.approx(30.0) and s["roll_UC3"] == pytest.approx(20.0)
     assert repr(s["slide_start"]) == "10 %"
     assert float(repr(s["theta_y_radius"])) > float(repr(s["theta_y_cr"])) > 0
+    from liqdem.studies import sliding_book
+    lo, hi = (100 * x for x in sliding_book.BAND)  # the build's band is the sliding check's
+    assert repr(s["slide_band"]) == f"{lo:g}–{hi:g}"
+    assert repr(sliding_book.book_values(sliding_book.load())["values"]["sc_band"]) == f"{lo:g} and {hi:g}"
 
 
 def test_micromechanics_headline_on_a_rebuilt_ensemble(hist, monkeypatch):
@@ -181,6 +185,11 @@ def test_micromechanics_headline_on_a_rebuilt_ensemble(hist, monkeypatch):
     assert v["m_paper"][0] == {"test": "UC3", "k": col["UC3-force-trends"]["reproduced"],
                                "n": col["UC3-force-trends"]["decided"]}
     assert v["m_quick"] == []
+
+
+def test_the_force_trend_claims_are_the_registry_s_trend_claims():
+    assert micro.FORCE_CLAIMS == ("UC3-force-trends", "UC2-force-trends", "UC1-force-trends", "UC1-cyclic-force-trends")
+    assert {k: repr(x) for k, x in micro.force_claim_count().items()} == {"m_n": "4", "m_n_words": "four"}
 
 
 def test_strong_network_counts_and_shares():

@@ -16,7 +16,8 @@ from .paper_size import yield_rotation
 from .sources import MONOTONIC, TESTS
 from .tables import Plain
 
-FORCE_CLAIMS = ("UC3-force-trends", "UC2-force-trends", "UC1-force-trends", "UC1-cyclic-force-trends")
+FORCE_CLAIMS = tuple(c.claim_id for c in claims.REGISTRY if isinstance(c, claims.TrendClaim))
+"""The force-trend claims of the registry (its before/after trend claims), in registry order."""
 BINS = np.linspace(0, 5, 26)
 """Bins of f_n/⟨f_n⟩ for the force distributions."""
 
@@ -33,6 +34,13 @@ def headline(hist: dict, ens: dict) -> dict:
         out[f"m_{name}"] = [{"test": c.removesuffix("-force-trends"), "k": col[c]["reproduced"], "n": col[c]["decided"]}
                             for c in FORCE_CLAIMS if c in col]
     return out
+
+
+def force_claim_count() -> dict:
+    """How many force-trend claims the chapter covers (:data:`FORCE_CLAIMS`), by glue name: ``m_n`` ('4') and
+    ``m_n_words`` ('four')."""
+    from .tables import number
+    return {"m_n": Plain(str(len(FORCE_CLAIMS))), "m_n_words": Plain(number(len(FORCE_CLAIMS)))}
 
 
 def density(fn: np.ndarray, bins: np.ndarray = BINS) -> np.ndarray:
@@ -67,8 +75,8 @@ def coordination(hist: dict) -> dict:
 
 def sliding(hist: dict, lo: float = 2.0, hi: float = 10.0) -> dict:
     """The fractions of sliding and rolling-limited contacts: ``slide_<t>`` and ``roll_<t>``, each monotonic
-    test's mean % over shear strains ``lo``–``hi`` %; ``slide_start`` (UC1's sliding % before shear) and
-    the rolling yield rotations ``theta_y_cr`` and ``theta_y_radius`` (rad) of the contact-radius and
+    test's mean % over shear strains ``lo``–``hi`` % (``slide_band``, '2–10'); ``slide_start`` (UC1's sliding %
+    before shear) and the rolling yield rotations ``theta_y_cr`` and ``theta_y_radius`` (rad) of the contact-radius and
     radius readings."""
     out = {}
     for t in MONOTONIC:
@@ -79,5 +87,5 @@ def sliding(hist: dict, lo: float = 2.0, hi: float = 10.0) -> dict:
         out[f"roll_{t}"] = 100 * float(np.nanmean(ds["rolling_yield_fraction"].values[k]))
     k0 = hist["UC1"]["shear_strain"].values <= 0.0
     return {"theta_y_cr": Plain(f"{yield_rotation('contact_radius', 'ri_rj'):.1e}"),
-            "theta_y_radius": Plain(f"{yield_rotation('radius', 'ri_rj'):.1e}"), **out,
+            "theta_y_radius": Plain(f"{yield_rotation('radius', 'ri_rj'):.1e}"), **out, "slide_band": Plain(f"{lo:g}–{hi:g}"),
             "slide_start": Plain(f"{100 * np.nanmean(hist['UC1']['sliding_fraction'].values[k0]):.0f} %")}
