@@ -167,3 +167,23 @@ def test_the_timed_check_compares_against_the_finest_step_and_counts_the_seeds_d
     assert t["verdicts"] == [("0.1 against 0.05", None), ("0.2 against 0.05", None),   # seed 4 not done at 0.05
                              ("0.2 against 0.1", None)]                                 # nor at 0.1
     assert step_checks.timed(None, cyc, WORDS)["rows"] is None
+
+
+def test_the_timed_check_names_the_default_s_case_and_what_moved_outside_the_scatter():
+    from liqdem.studies import step_checks
+    uc3 = _one_test("UC3", [1, 2, 3], [0.05, 0.1, 0.2],
+                    [[0.80, 0.80, 0.80], [0.82, 0.82, 0.82], [0.81, 0.81, 0.81]], "void_ratio_before_shear")
+    cyc = _one_test("UC1-cyclic", [1, 2, 3], [0.05, 0.1, 0.2],
+                    [[0.78, 0.78, 0.78], [0.79, 0.79, 0.79], [0.77, 0.77, 0.77]], "void_ratio_before_shear")
+    cyc["initial_liquefaction_cycle"].loc[dict(dt_fraction=0.1)] = [[[14.0], [13.0], [12.0]]]
+    cyc["initial_liquefaction_cycle"].loc[dict(dt_fraction=0.05)] = [[[13.0], [14.0], [14.0]]]
+    t = step_checks.timed(uc3, cyc, WORDS)
+    # N_L 13 at 0.1 against 13.67 ± 0.577 at 0.05: outside; 12 at 0.2 against it: outside too
+    assert [(o["dt_fraction"], o["observable"]) for o in t["outside"]] == [(0.1, "n_l"), (0.2, "n_l")]
+    assert t["outside"][0]["shift"] == pytest.approx(-2 / 3) and t["outside"][0]["sd"] == pytest.approx(3 ** -0.5)
+    assert t["case"] == "not-converged"
+    cyc["initial_liquefaction_cycle"].loc[dict(dt_fraction=0.2)] = [[[13.0], [14.0], [14.0]]]
+    t = step_checks.timed(uc3, cyc, WORDS)
+    assert t["case"] == "converged" and [o["dt_fraction"] for o in t["outside"]] == [0.1]
+    uc3["status"].loc[dict(seed=3, dt_fraction=0.05)] = 2
+    assert step_checks.timed(uc3, cyc, WORDS)["case"] == "pending"

@@ -12,6 +12,8 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+import numpy as np
+
 from ..claims.responses import LETTER
 from . import dt_check
 from .sources import beyond_dir, load_beyond
@@ -85,10 +87,12 @@ def timed(uc3, cyclic, words: dict) -> dict:
     """The step check of the timed preparation (``dt_timed_uc3.nc``, ``dt_timed_cyclic.nc``; None when
     missing): ``rows``/``header`` of :func:`.dt_check.table` (in the chapter's ``words``) against the finest
     factor (:data:`FINEST`), ``verdicts``, a list of (label such as "0.2 against 0.05", True / False / None)
-    for each other factor against it and for 0.2 against 0.1 (the rolling-scale plan's wording), and glue
-    ``values``: the seeds done per test and factor."""
+    for each other factor against it and for 0.2 against 0.1 (the rolling-scale plan's wording), ``case``
+    ("converged": 0.2 the same as both smaller steps; "not-converged"; "pending" while one is incomplete),
+    ``outside`` (:func:`outside_scatter` against the finest factor) and glue ``values``: the seeds done per
+    test and factor."""
     if uc3 is None or cyclic is None:
-        return {"rows": None, "header": [], "verdicts": [], "values": {}}
+        return {"rows": None, "header": [], "verdicts": [], "values": {}, "case": "pending", "outside": []}
     rows = dt_check.rows(uc3, cyclic)
     table, header = dt_check.table(rows, words, reference=FINEST)
     verdicts = [(f"{c['dt_fraction']:g} against {FINEST:g}", c["safe"])
@@ -100,4 +104,21 @@ def timed(uc3, cyclic, words: dict) -> dict:
         for k, test in (("e_UC3", "uc3"), ("n_l", "cyclic")):
             ok = [s for s, v in zip(r["seeds_of"][k], r[k]) if v == v]          # NaN: not done
             done[f"timed_{test}_{r['dt_fraction']:g}"] = Plain(f"{len(ok)} of {len(r['seeds_of'][k])}")
-    return {"rows": table, "header": header, "verdicts": verdicts, "values": done}
+    of_default = [v for label, v in verdicts if label.startswith("0.2 ")]
+    case = ("pending" if None in of_default else "converged" if all(of_default) else "not-converged")
+    return {"rows": table, "header": header, "verdicts": verdicts, "values": done, "case": case,
+            "outside": outside_scatter(rows, reference=FINEST)}
+
+
+def outside_scatter(rows, reference: float) -> list[dict]:
+    """Every (factor, observable) of :func:`.dt_check.compare` against ``reference`` whose mean moved by
+    more than the reference's seed standard deviation: ``{"dt_fraction", "observable", "shift", "sd"}``
+    (observables ``e_UC3``, ``e_UC1``, ``n_l``), in the order of the factors."""
+    out = []
+    for c in dt_check.compare(rows, reference=reference):
+        for k in ("e_UC3", "e_UC1", "n_l"):
+            m = c.get(k)
+            if m and np.isfinite(m["shift"]) and np.isfinite(m["ref_sd"]) and abs(m["shift"]) > m["ref_sd"]:
+                out.append({"dt_fraction": c["dt_fraction"], "observable": k, "shift": float(m["shift"]),
+                            "sd": float(m["ref_sd"])})
+    return out
