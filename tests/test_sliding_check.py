@@ -275,3 +275,13 @@ def test_the_committed_check_reads_as_the_section_says():
     assert len(sb.tolerance_table(d)[0]) == len(sb.band(d)) == 9
     from liqdem.studies.sources import repo_root
     assert str(sb.pack_values(repo_root() / d["provenance"]["pack"])["sc_pack_n"]) == "2000"
+
+
+def test_the_file_says_whether_its_rolling_count_is_the_fixed_one():
+    from liqdem.studies import sliding_book as sb
+    rec = {"shear_strain": 0.02, "p": 5e4, "rolling_limit_fraction": 0.3, "rolling_limit_fraction_fn_overlap": 0.3,
+           "rolling_kernel_flag_fraction": 0.3}
+    d = {"samples": {"UC3_rolling": {"records": [dict(rec), dict(rec)]}}}
+    assert sb.measured_as_fixed(d)
+    d["samples"]["UC3_rolling"]["records"][1]["rolling_limit_fraction"] = 0.28      # the old count, low
+    assert not sb.measured_as_fixed(d)

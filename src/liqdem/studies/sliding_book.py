@@ -149,12 +149,20 @@ def variant_table(d: dict, picks=VARIANT_PICKS) -> tuple[list, list]:
 
 def rolling_count_table(d: dict, sample: str = "UC3_rolling") -> tuple[list, list]:
     """The rolling-limit fraction (%) three ways in a sample sheared with its spring, γ > 0: measured
-    (``measure.limit_status`` at the data's commit: before issue 32's fix, δ from the current branch), δ from F_n
+    (``measure.limit_status`` at the data's commit: δ from the current branch before issue 32's fix), δ from F_n
     (that of the last force evaluation, what ``limit_status`` takes since the fix), and the kernel's flag."""
     rows = [[f"{100 * r['shear_strain']:.0f}", f"{r['p'] / 1e3:.1f}", _pc(r["rolling_limit_fraction"]),
              _pc(r["rolling_limit_fraction_fn_overlap"]), _pc(r["rolling_kernel_flag_fraction"])]
             for r in d["samples"][sample]["records"] if r["shear_strain"] > 0.0]
     return rows, ["γ (%)", "p' (kPa)", "measured", "δ from F_n", "kernel flag"]
+
+
+def measured_as_fixed(d: dict, sample: str = "UC3_rolling") -> bool:
+    """Whether the file's measured rolling-limit fraction is that of the fixed ``measure.limit_status`` (δ from
+    F_n): True when it equals the δ-from-F_n count at every record of ``sample`` (a file made after the fix),
+    False when any record differs (made before it)."""
+    return all(r["rolling_limit_fraction"] == r["rolling_limit_fraction_fn_overlap"]
+               for r in d["samples"][sample]["records"])
 
 
 def _liquefaction(x: dict) -> tuple[float, float]:
