@@ -45,6 +45,10 @@ def test_the_map_table_on_the_committed_map():
     assert rows[3][5].startswith("beyond / ")                  # UC1's target lies denser than the sweep at s = 1
     fig = rolling_scale.fig_flow_boundary(out)
     assert fig.axes[0].get_xscale() == "log" and fig.axes[0].get_ylabel()
+    n_lines = len(fig.axes[0].get_lines())
+    fig = rolling_scale.fig_flow_boundary(out, 0.44)         # no s* on this band: only the N_L line is added
+    labels = [h.get_label() for h in fig.axes[0].get_lines()]
+    assert len(labels) == n_lines + 1 and any("N_L = 9" in x for x in labels)
 
 
 def test_stage_b_specs_are_valid_campaign_specs_at_the_rules_mu_prep(tmp_path):

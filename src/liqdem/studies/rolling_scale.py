@@ -129,10 +129,14 @@ def map_table(outcome: dict, mu_prep: dict, n_l: dict | None = None) -> tuple[li
     return rows, list(MAP_HEADER)
 
 
-def fig_flow_boundary(outcome: dict):
+def fig_flow_boundary(outcome: dict, n_l_cross: float = math.nan):
     """e_b (interior, exact volume) against s on a log axis, with the band of the rule (the default's UC2
-    and UC3 interior e at the paper's size, and its middle) and the other reading's range."""
+    and UC3 interior e at the paper's size, and its middle), the other reading's range, the rule's s* where
+    there is one, and ``n_l_cross`` (:func:`n_l_crossing`'s s, where stage B's median N_L is the paper's)
+    where finite: the two targets' values of s side by side."""
     import matplotlib.pyplot as plt
+
+    from .. import paper
     from . import figures
     pts = [(r["s"], r["interior"].e_b) for r in outcome["rows"] if r["interior"].inside]
     fig, ax = plt.subplots(figsize=figures.FIGSIZE)
@@ -143,6 +147,13 @@ def fig_flow_boundary(outcome: dict):
     if pts:
         s, e = zip(*pts)
         ax.plot(s, e, "o-", color="#D55E00", label="flow boundary e_b (quick, 3 seeds × 4 μ_prep)")
+    if math.isfinite(outcome["pick"]["s"]):
+        ax.axvline(outcome["pick"]["s"], color="#D55E00", ls="--", lw=1,
+                   label=f"s* = {outcome['pick']['s']:.3g}: the boundary at the band's middle")
+    if math.isfinite(n_l_cross):
+        ax.axvline(n_l_cross, color="#009E73", ls=":", lw=1.5,
+                   label=f"s ≈ {n_l_cross:.2f}: median N_L = {paper.LIQUEFACTION_CYCLE} (the paper's) at quick "
+                         "scale, stage B")
     ax.set_xscale("log")
     ax.set_xticks([r["s"] for r in outcome["rows"]], [f"{r['s']:g}" for r in outcome["rows"]])
     ax.minorticks_off()
@@ -257,5 +268,5 @@ def book_values(beyond) -> dict:
              "cross": "found" if math.isfinite(cross["s"]) else (cross["side"] or "none"),
              "precheck": pre["case"], "other": "some" if out["other_reading"] else "none",
              "medians": "some" if values["rs_nl_medians"] else "none", "loose": "some" if loose else "none"}
-    return {"outcome": out, "mu_prep": mu, "n_l": n_l, "table": map_table(out, mu, n_l),
+    return {"outcome": out, "mu_prep": mu, "n_l": n_l, "table": map_table(out, mu, n_l), "n_l_cross": cross["s"],
             "case": "picked" if math.isfinite(p["s"]) else "none", "cases": cases, "precheck": pre, "values": values}
