@@ -135,6 +135,13 @@ def map_rows(ds, interior: str = "void_ratio_interior_2d50") -> list[dict]:
     return out
 
 
+def log_s_where(s0: float, v0: float, s1: float, v1: float, target: float) -> float:
+    """The s between ``s0`` and ``s1`` at which a quantity linear in ln s, ``v0`` at s0 and ``v1`` at s1
+    (v0 ≠ v1), equals ``target``: how the rule interpolates e_b(s) and stage B's median N_L(s)."""
+    t = (target - v0) / (v1 - v0)
+    return math.exp(math.log(s0) + t * (math.log(s1) - math.log(s0)))
+
+
 def pick_scale(rows: list[dict], band: tuple[float, float]) -> dict:
     """The rule's s*: where the interior boundary e_b(s), linear in log s between the map's values, equals the
     middle of ``band`` (e_UC2,int, e_UC3,int).  Returns ``{"s": s* or NaN, "middle", "why"}``; NaN with the
@@ -143,8 +150,7 @@ def pick_scale(rows: list[dict], band: tuple[float, float]) -> dict:
     pts = sorted((r["s"], r["interior"].e_b) for r in rows if r["interior"].inside)
     for (s0, e0), (s1, e1) in zip(pts, pts[1:]):
         if (e0 - middle) * (e1 - middle) <= 0 and e0 != e1:
-            t = (middle - e0) / (e1 - e0)
-            return {"s": float(math.exp(math.log(s0) + t * (math.log(s1) - math.log(s0)))), "middle": middle,
+            return {"s": float(log_s_where(s0, e0, s1, e1, middle)), "middle": middle,
                     "why": f"e_b crosses {middle:.4f} between s = {s0:g} and {s1:g}"}
     sides = sorted({("above" if r["interior"].e_b > middle else "below") if r["interior"].inside else
                     r["interior"].side for r in rows})

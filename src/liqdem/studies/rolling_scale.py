@@ -9,7 +9,7 @@ import math
 import numpy as np
 
 from ..campaign import liquefied_n_l
-from .flow_boundary import OTHER_READING
+from .flow_boundary import OTHER_READING, log_s_where
 
 MAP_HEADER = ["s", "UC3 cases flowing", "e_b, interior (exact volume)", "width w", "e_b, global",
               "μ_prep UC1 / UC2 / UC3 (rule)", "N_L per seed (stage B)"]
@@ -51,9 +51,7 @@ def n_l_crossing(n_l: dict, target: float) -> dict:
     pts = [(s, m) for s, m in pts if math.isfinite(m)]
     for (s0, m0), (s1, m1) in zip(pts, pts[1:]):
         if min(m0, m1) <= target <= max(m0, m1) and m0 != m1:
-            t = (target - m0) / (m1 - m0)
-            return {"s": math.exp(math.log(s0) + t * (math.log(s1) - math.log(s0))), "between": (s0, s1),
-                    "side": None}
+            return {"s": log_s_where(s0, m0, s1, m1, target), "between": (s0, s1), "side": None}
     exact = [s for s, m in pts if m == target]
     if exact:
         return {"s": exact[0], "between": (exact[0], exact[0]), "side": None}
@@ -222,7 +220,8 @@ def book_values(beyond) -> dict:
     maps = [xr.load_dataset(beyond / f) for f in ("rolling_scale_map.nc", "rolling_scale_map_weak.nc")
             if (beyond / f).exists()]
     m = maps[0]
-    out = rule_outcome(maps, xr.load_dataset(beyond / "rolling_scale_band.nc"))
+    band_ds = xr.load_dataset(beyond / "rolling_scale_band.nc")
+    out = rule_outcome(maps, band_ds)
     additions = [xr.load_dataset(beyond / f) for f in ADDITIONS if (beyond / f).exists()]
     rec = json.loads(presets.calibration_file("walls", "contact_radius", "quick").read_text())
     targets = {k: rec["targets"][k] for k in CALIBRATION_TARGETS}
@@ -231,7 +230,7 @@ def book_values(beyond) -> dict:
     inside = [r for r in out["rows"] if r["interior"].inside]
     weakest = min(inside, key=lambda r: r["s"]) if inside else None
     b, p = out["band"], out["pick"]
-    round2 = rule_outcome(maps[:1], xr.load_dataset(beyond / "rolling_scale_band.nc"))
+    round2 = rule_outcome(maps[:1], band_ds)
     weak = sorted(float(x) for m_ in maps[1:] for x in m_["rolling_limit_scale"].values)
     from .tables import and_list, number
     values = {"rs_n_cases": int(sum(r["interior"].n for r in out["rows"])),
