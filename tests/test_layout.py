@@ -85,10 +85,7 @@ def test_no_import_circle():
 
 MODULE_LINES = 400
 """The brief's limit: no module over about 400 lines without a reason."""
-OVER_THE_LIMIT = {
-    "schema.py": "the one validator of every file kind, driven by data_schema/schema.json",
-    "cli.py": "every subcommand's options and help; the knobs' options come from liqdem.knobs",
-}
+OVER_THE_LIMIT: dict[str, str] = {}
 """The modules allowed over :data:`MODULE_LINES`, each with its reason; a module that gets under the limit
 must leave the list (so the list cannot go stale)."""
 

@@ -36,12 +36,13 @@ import functools
 import hashlib
 import json
 import re
-from datetime import datetime
 from importlib import resources
 from pathlib import Path
-from typing import Any
 
 import numpy as np
+
+from .schema_checks import (check_dims, check_format, check_pairs, check_snapshot_particles, check_snapshots,
+                            check_variable, is_required, major_version, type_name, type_ok, why_required)
 
 __all__ = [
     "SCHEMA_VERSION",
@@ -138,228 +139,30 @@ def kind_spec(kind: str, schema: dict | None = None) -> dict:
 # Helpers
 # --------------------------------------------------------------------------
 
-def _major(version: str) -> int | None:
-    parts = str(version).split(".")
-    if len(parts) != 3 or not all(p.isdigit() for p in parts):
-        return None
-    return int(parts[0])
-
-
-def _type_name(value: Any) -> str:
-    if isinstance(value, np.ndarray):
-        return f"an array of {value.dtype} with shape {value.shape}"
-    if isinstance(value, (list, tuple)):
-        return f"a {type(value).__name__} of {len(value)} values"
-    if isinstance(value, (bool, np.bool_)):
-        return "a boolean"
-    if isinstance(value, (int, np.integer)):
-        return f"an integer ({value!r})"
-    if isinstance(value, (float, np.floating)):
-        return f"a float ({value!r})"
-    if isinstance(value, str):
-        return f"a string ({value[:40]!r})"
-    return f"a {type(value).__name__}"
-
-
-def _type_ok(value: Any, expected: str) -> bool:
-    if isinstance(value, (bool, np.bool_)):
-        return False
-    if expected == "str":
-        return isinstance(value, str)
-    if expected == "int":
-        return isinstance(value, (int, np.integer))
-    if expected == "float":  # an integer is an acceptable real number
-        return isinstance(value, (int, float, np.integer, np.floating))
-    raise ValueError(f"schema error: unknown attribute type {expected!r}")
-
-
-def _condition_holds(cond: dict | None, attrs: dict) -> bool:
-    return cond is not None and attrs.get(cond["attr"]) == cond["equals"]
-
-
-def _is_required(entry: dict, attrs: dict) -> bool:
-    return bool(entry.get("required")) or _condition_holds(entry.get("required_when"), attrs)
-
-
-def _why_required(entry: dict) -> str:
-    cond = entry.get("required_when")
-    if entry.get("required") or cond is None:
-        return "required"
-    return f"required when {cond['attr']} == {cond['equals']!r}"
-
-
-def _check_format(name: str, value: str, fmt: str | None) -> list[str]:
-    if fmt == "json":
-        try:
-            parsed = json.loads(value)
-        except (TypeError, ValueError) as exc:
-            return [f"Global attribute '{name}' must be a JSON object but does not parse "
-                    f"as JSON ({exc})."]
-        if not isinstance(parsed, dict):
-            return [f"Global attribute '{name}' must be a JSON object but parses as a JSON "
-                    f"{type(parsed).__name__}."]
-    elif fmt == "iso8601":
-        try:
-            datetime.fromisoformat(value)
-        except ValueError:
-            return [f"Global attribute '{name}' must be an ISO 8601 date-time but is {value!r}."]
-    elif fmt == "semver":
-        if _major(value) is None:
-            return [f"Global attribute '{name}' must be a version MAJOR.MINOR.PATCH but "
-                    f"is {value!r}."]
-    return []
-
-
-# --------------------------------------------------------------------------
-# Validation
-# --------------------------------------------------------------------------
-
 def _check_attributes(spec: dict, attrs: dict) -> list[str]:
     out = []
     for a in spec["attributes"]:
         name = a["name"]
         if name not in attrs:
-            if _is_required(a, attrs):
+            if is_required(a, attrs):
                 out.append(f"Global attribute '{name}' ({a['type']}) is missing; it is "
-                           f"{_why_required(a)}.")
+                           f"{why_required(a)}.")
             continue
         value = attrs[name]
-        if not _type_ok(value, a["type"]):
+        if not type_ok(value, a["type"]):
             out.append(f"Global attribute '{name}' must be of type {a['type']} but is "
-                       f"{_type_name(value)}.")
+                       f"{type_name(value)}.")
             continue
         if "allowed" in a and value not in a["allowed"]:
             out.append(f"Global attribute '{name}' is {value!r}; allowed values are "
                        f"{', '.join(repr(v) for v in a['allowed'])}.")
-        out.extend(_check_format(name, value, a.get("format")))
+        out.extend(check_format(name, value, a.get("format")))
     version = attrs.get("schema_version")
-    if isinstance(version, str) and _major(version) is not None:
-        if _major(version) != _major(SCHEMA_VERSION):
+    if isinstance(version, str) and major_version(version) is not None:
+        if major_version(version) != major_version(SCHEMA_VERSION):
             out.append(f"Global attribute 'schema_version' is {version!r}, whose major version "
                        f"is incompatible with this liqdem's schema {SCHEMA_VERSION!r}.")
     return out
-
-
-def _check_dims(spec: dict, ds) -> list[str]:
-    out = []
-    for d in spec["dims"]:
-        name = d["name"]
-        if name not in ds.sizes:
-            continue
-        size = ds.sizes[name]
-        if d.get("length") is not None and size != d["length"]:
-            out.append(f"Dimension '{name}' must have length {d['length']} but has length {size}.")
-        ref = d.get("length_attr")
-        if ref and ref in ds.attrs and _type_ok(ds.attrs[ref], "int") and size != ds.attrs[ref]:
-            out.append(f"Dimension '{name}' has length {size} but attribute '{ref}' is "
-                       f"{ds.attrs[ref]}; they must be equal.")
-    return out
-
-
-def _check_variable(v: dict, var, required: bool, kind_dims: set) -> list[str]:
-    name = v["name"]
-    out = []
-    if v["dims"] is None:  # any of the kind's dimensions (e.g. a campaign's grid)
-        if not set(var.dims) <= kind_dims:
-            out.append(f"Variable '{name}' has dims {tuple(var.dims)}; allowed are any of "
-                       f"{', '.join(sorted(kind_dims))}.")
-    elif tuple(var.dims) != tuple(v["dims"]):
-        out.append(f"Variable '{name}' must have dims {tuple(v['dims'])} but has {tuple(var.dims)}.")
-    if np.dtype(var.dtype) != np.dtype(v["dtype"]):
-        out.append(f"Variable '{name}' must have dtype {v['dtype']} but has {var.dtype}.")
-    if "standard_name" in v and var.attrs.get("standard_name", v["standard_name"]) != v["standard_name"]:
-        out.append(f"Variable '{name}' has standard_name {var.attrs['standard_name']!r}; expected "
-                   f"{v['standard_name']!r}.")
-    units = var.attrs.get("units")
-    if units is None:
-        out.append(f"Variable '{name}' has no 'units' attribute; expected {v['units']!r}.")
-    elif units != v["units"]:
-        out.append(f"Variable '{name}' has units {units!r}; expected {v['units']!r}.")
-    if required and var.dtype.kind == "f" and var.ndim > 0 and not v.get("nonfinite"):   # "nonfinite": when
-        data = np.asarray(var.values)
-        bad = ~np.isfinite(data)
-        if bad.any():
-            first = np.unravel_index(int(np.argmax(bad)), data.shape)
-            dim0 = var.dims[0]
-            label = f"record {first[0]}" if dim0 == "record" else f"{dim0} index {first[0]}"
-            out.append(f"Variable '{name}' contains {int(bad.sum())} non-finite value(s); the "
-                       f"first is {data[first]} at {label}.")
-    return out
-
-
-def _check_pairs(ds) -> list[str]:
-    if not all(n in ds.variables for n in ("pair_i", "pair_j")):
-        return []
-    i = np.asarray(ds["pair_i"].values, dtype=np.int64)
-    j = np.asarray(ds["pair_j"].values, dtype=np.int64)
-    if i.shape != j.shape or i.ndim != 1:
-        return []
-    out = []
-    n = ds.attrs.get("n_particles")
-    if (i >= j).any():
-        k = int(np.argmax(i >= j))
-        out.append(f"Variables 'pair_i'/'pair_j' must satisfy i < j but pair {k} is "
-                   f"({i[k]}, {j[k]}).")
-    if i.size > 1:
-        key_bad = (i[1:] < i[:-1]) | ((i[1:] == i[:-1]) & (j[1:] < j[:-1]))
-        if key_bad.any():
-            k = int(np.argmax(key_bad)) + 1
-            out.append(f"Variables 'pair_i'/'pair_j' must be sorted by i then j but pair {k} "
-                       f"({i[k]}, {j[k]}) follows ({i[k - 1]}, {j[k - 1]}).")
-    out.extend(_check_ids(("pair_i", i), ("pair_j", j), n=n))
-    return out
-
-
-def _check_ids(*named, n) -> list[str]:
-    if n is None or not _type_ok(n, "int"):
-        return []
-    out = []
-    for name, ids in named:
-        bad = (ids < 0) | (ids >= n)
-        if bad.any():
-            k = int(np.argmax(bad))
-            out.append(f"Variable '{name}' holds particle id {ids[k]} at index {k}, outside "
-                       f"[0, n_particles={n}).")
-    return out
-
-
-def _check_snapshots(ds) -> list[str]:
-    names = ("snapshot_offset", "snapshot_record", "contact_snapshot", "contact_i", "contact_j")
-    if not all(n in ds.variables for n in names):
-        return []
-    off = np.asarray(ds["snapshot_offset"].values, dtype=np.int64)
-    rec = np.asarray(ds["snapshot_record"].values, dtype=np.int64)
-    which = np.asarray(ds["contact_snapshot"].values, dtype=np.int64)
-    n_contact = which.size
-    out = []
-    if off.ndim != 1 or which.ndim != 1:
-        return out
-    if off.size and (off[0] != 0 or (np.diff(off) < 0).any() or off[-1] > n_contact):
-        out.append(f"Variable 'snapshot_offset' must start at 0, be non-decreasing and not "
-                   f"exceed len(snapshot_contact)={n_contact}; found {off.tolist()[:8]}.")
-    elif off.size:
-        expected = np.repeat(np.arange(off.size), np.diff(np.append(off, n_contact)))
-        if not np.array_equal(expected, which):
-            out.append("Variable 'contact_snapshot' disagrees with 'snapshot_offset' (CSR layout).")
-    if off.size == 0 and n_contact:
-        out.append(f"Dimension 'snapshot_contact' has {n_contact} rows but there is no snapshot.")
-    n_rec = ds.sizes.get("record")
-    if n_rec is not None and ((rec < 0) | (rec >= n_rec)).any():
-        out.append(f"Variable 'snapshot_record' must index 'record' (0..{n_rec - 1}); found "
-                   f"{rec.tolist()[:8]}.")
-    i = np.asarray(ds["contact_i"].values, dtype=np.int64)
-    j = np.asarray(ds["contact_j"].values, dtype=np.int64)
-    out.extend(_check_ids(("contact_i", i), ("contact_j", j), n=ds.attrs.get("n_particles")))
-    return out
-
-
-def _check_snapshot_particles(ds) -> list[str]:
-    if "snapshot_position" not in ds.variables:
-        return []
-    if "snapshot_offset" not in ds.variables:
-        return ["Variable 'snapshot_position' is present but the snapshots it belongs to are not "
-                "(group 'snapshots' is missing)."]
-    return []
 
 
 DIGEST_ATTRS = ("config", "controller_state", "protocol_state", "recorder_columns", "run_config", "sample_key")
@@ -429,7 +232,7 @@ def validate_dataset(ds, kind: str | None = None) -> list[str]:
         out.append(f"Global attribute 'kind' is {attrs['kind']!r} but the dataset is being "
                    f"validated as {kind!r}.")
     out.extend(_check_attributes(spec, attrs))
-    out.extend(_check_dims(spec, ds))
+    out.extend(check_dims(spec, ds))
     if kind in DIGEST_KINDS and "content_digest" in attrs and attrs["content_digest"] != content_digest(ds):
         out.append("Its data differ from what was written (the content_digest attribute does not match the "
                    "stored state): the file was changed or damaged after it was written.")
@@ -438,17 +241,17 @@ def validate_dataset(ds, kind: str | None = None) -> list[str]:
                       if v.get("group") and v["name"] in ds.variables}
     for v in spec["variables"]:
         name = v["name"]
-        required = _is_required(v, attrs)
+        required = is_required(v, attrs)
         if name not in ds.variables:
             if required:
                 out.append(f"Variable '{name}' {tuple(v['dims'])} is missing; it is "
-                           f"{_why_required(v)}.")
+                           f"{why_required(v)}.")
             elif v.get("group") in groups_present:
                 out.append(f"Variable '{name}' is missing; it belongs to the optional group "
                            f"'{v['group']}', which is all-or-nothing.")
             continue
         finite = required and not spec.get("missing_as_nan")
-        out.extend(_check_variable(v, ds.variables[name], finite, kind_dims))
+        out.extend(check_variable(v, ds.variables[name], finite, kind_dims))
     if spec.get("numeric_variables_need_units"):
         for name, var in ds.variables.items():
             if var.dtype.kind in "fiu" and "units" not in var.attrs:
@@ -456,10 +259,10 @@ def validate_dataset(ds, kind: str | None = None) -> list[str]:
                            f"{kind} file needs one.")
 
     if kind in ("sample", "checkpoint"):
-        out.extend(_check_pairs(ds))
+        out.extend(check_pairs(ds))
     if kind in ("history", "checkpoint"):
-        out.extend(_check_snapshots(ds))
-        out.extend(_check_snapshot_particles(ds))
+        out.extend(check_snapshots(ds))
+        out.extend(check_snapshot_particles(ds))
     return out
 
 
