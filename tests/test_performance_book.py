@@ -1,0 +1,41 @@
+"""liqdem.studies.performance_book: the performance chapter's values and case codes, and its words rendered
+from them (book/words/performance.yml)."""
+
+import pytest
+
+from liqdem.studies import performance_book as book, step_checks, words
+from liqdem.studies.sources import load_beyond
+
+STEP_WORDS = {"reference": "reference", "one-failed": "1 case failed", "failed": "{failed} cases failed",
+              "same": "same", "differs": "differs", "incomplete": "not complete"}
+
+
+def _timed(case, outside=()):
+    return {"case": case, "outside": [{"dt_fraction": f, "observable": o, "shift": s, "sd": sd} for f, o, s, sd in outside]}
+
+
+def test_the_timed_check_names_what_moved():
+    v = book.timed_values(_timed("converged", [(0.1, "n_l", -0.667, 0.577), (0.2, "e_UC3", 0.0123, 0.004)]), None)
+    assert v["paper"] is False and [m["f"] for m in v["moved"]] == ["0.1", "0.2"]
+    got = words.sentences("performance", "timed", v)
+    assert got["timed_moved"].text == ("the mean N_L at 0.1 (moved -0.67 against a seed standard deviation of 0.58); "
+                                       "UC3's e at 0.2 (moved +0.01 against a seed standard deviation of 0.00)")
+    assert got["timed_verdict"].text.startswith("0.2 gives the same e, UC3 responses and N_L as both smaller steps")
+    assert got["timed_verdict"].text.endswith("outside the finest step's seed scatter: " + got["timed_moved"].text)
+    assert got["timed_paper"].text == "has not been committed yet"
+
+
+@pytest.mark.parametrize("case, start", [("not-converged", "0.2 differs from a smaller step"),
+                                         ("pending", "the check is not complete yet")])
+def test_the_timed_check_s_other_cases(case, start):
+    got = words.sentences("performance", "timed", book.timed_values(_timed(case), object()))
+    assert got["timed_verdict"].text.startswith(start) and got["timed_paper"].text == "is in `dt_timed_paper.nc`"
+    assert got["timed_moved"].text == "nothing"
+
+
+def test_the_timed_check_on_the_committed_files():
+    timed = step_checks.timed(*(load_beyond(f) for f in step_checks.TIMED_FILES), STEP_WORDS)
+    v = book.timed_values(timed, load_beyond("dt_timed_paper.nc"))
+    assert v["case"] == timed["case"] and len(v["moved"]) == len(timed["outside"])
+    got = words.sentences("performance", "timed", v)
+    assert got["timed_moved"].text.count(" (moved ") == len(timed["outside"])
