@@ -85,7 +85,7 @@ def test_a_case_built_by_hand_checks_itself_once():
 
 
 def test_campaign_help_lists_every_grid_and_override_name():
-    from liqdem.cli import CAMPAIGN_EPILOG
+    from liqdem.cli_parser import CAMPAIGN_EPILOG
     words = set(CAMPAIGN_EPILOG.replace(",", " ").split())
     assert set(knobs.grid_names()) <= words and set(knobs.override_names()) <= words
     assert {"rolling_limit_scale", "stage_timing", "prepare_only"} <= words
