@@ -187,3 +187,21 @@ def test_the_timed_check_names_the_default_s_case_and_what_moved_outside_the_sca
     assert t["case"] == "converged" and [o["dt_fraction"] for o in t["outside"]] == [0.1]
     uc3["status"].loc[dict(seed=3, dt_fraction=0.05)] = 2
     assert step_checks.timed(uc3, cyc, WORDS)["case"] == "pending"
+
+
+def test_the_paper_size_check_reads_one_file_with_both_tests_and_counts_its_cases():
+    from liqdem.studies import step_checks
+    uc3 = _one_test("UC3", [1, 2, 3], [0.05, 0.1, 0.2],
+                    [[np.nan, 0.797, 0.792], [np.nan, np.nan, 0.796], [np.nan, np.nan, 0.792]],
+                    "void_ratio_before_shear")
+    cyc = _one_test("UC1-cyclic", [1, 2, 3], [0.05, 0.1, 0.2],
+                    [[np.nan, np.nan, 0.744], [np.nan, np.nan, 0.744], [np.nan, np.nan, 0.743]],
+                    "void_ratio_before_shear")
+    both = xr.merge([uc3, cyc], join="outer")
+    t = step_checks.timed_paper(both, WORDS)
+    assert (t["done"], t["cases"]) == (7, 18)                    # UC3 1 + 3, UC1-cyclic 3 of 9 + 9
+    assert t["values"]["timed_paper_uc3_0.1"].text == "1 of 3" and t["values"]["timed_paper_cyclic_0.2"].text == "3 of 3"
+    assert t["case"] == "pending" and [v for _, v in t["verdicts"]] == [None, None, None]
+    assert [r[0] for r in t["rows"]] == ["0.05", "0.1", "0.2"]
+    none = step_checks.timed_paper(None, WORDS)
+    assert none["rows"] is None and (none["done"], none["cases"]) == (0, 0)

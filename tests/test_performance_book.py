@@ -19,23 +19,35 @@ def test_the_timed_check_names_what_moved():
     assert v["paper"] is False and [m["f"] for m in v["moved"]] == ["0.1", "0.2"]
     got = words.sentences("performance", "timed", v)
     assert got["timed_moved"].text == ("the mean N_L at 0.1 (moved -0.67 against a seed standard deviation of 0.58); "
-                                       "UC3's e at 0.2 (moved +0.01 against a seed standard deviation of 0.00)")
+                                       "UC3's e at 0.2 (moved +0.012 against a seed standard deviation of 0.004)")
     assert got["timed_verdict"].text.startswith("0.2 gives the same e, UC3 responses and N_L as both smaller steps")
     assert got["timed_verdict"].text.endswith("outside the finest step's seed scatter: " + got["timed_moved"].text)
     assert got["timed_paper"].text == "has not been committed yet"
 
 
-@pytest.mark.parametrize("case, start", [("not-converged", "0.2 differs from a smaller step"),
-                                         ("pending", "the check is not complete yet")])
-def test_the_timed_check_s_other_cases(case, start):
-    got = words.sentences("performance", "timed", book.timed_values(_timed(case), object()))
-    assert got["timed_verdict"].text.startswith(start) and got["timed_paper"].text == "is in `dt_timed_paper.nc`"
-    assert got["timed_moved"].text == "nothing"
+def _paper(case, done=5, cases=18, outside=()):
+    return {**_timed(case, outside), "rows": [], "done": done, "cases": cases}
+
+
+@pytest.mark.parametrize("case, start, paper", [
+    ("not-converged", "0.2 differs from a smaller step",
+     "its verdict waits for the cases still running (they resume where they stopped)"),
+    ("pending", "the check is not complete yet", "0.2 gives the same e, UC3 responses and N_L as both smaller steps "
+                                                 "at the paper's size too (outside the finest step's seed scatter: "
+                                                 "UC3's e at 0.1 (moved +0.005 against a seed standard deviation of "
+                                                 "0.002))")])
+def test_the_timed_check_s_other_cases(case, start, paper):
+    at_paper = _paper("pending") if case == "not-converged" else _paper("converged", 18, 18, [(0.1, "e_UC3", 0.005, 0.002)])
+    got = words.sentences("performance", "timed", book.timed_values(_timed(case), at_paper))
+    assert got["timed_verdict"].text.startswith(start) and got["timed_moved"].text == "nothing"
+    n = "5 of its 18" if case == "not-converged" else "18 of its 18"
+    assert got["timed_paper"].text.startswith(f"is in dt_timed_paper.nc, {n} cases finished so far")
+    assert got["timed_paper"].text.endswith(paper)
 
 
 def test_the_timed_check_on_the_committed_files():
     timed = step_checks.timed(*(load_beyond(f) for f in step_checks.TIMED_FILES), STEP_WORDS)
-    v = book.timed_values(timed, load_beyond("dt_timed_paper.nc"))
+    v = book.timed_values(timed, step_checks.timed_paper(load_beyond(step_checks.TIMED_PAPER_FILE), STEP_WORDS))
     assert v["case"] == timed["case"] and len(v["moved"]) == len(timed["outside"])
     got = words.sentences("performance", "timed", v)
     assert got["timed_moved"].text.count(" (moved ") == len(timed["outside"])

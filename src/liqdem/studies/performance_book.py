@@ -8,13 +8,21 @@ into flat values, and the chapter's words file holds the sentences.
 from __future__ import annotations
 
 
-def timed_values(timed: dict, paper) -> dict:
+def _moved(outside: list[dict]) -> list[dict]:
+    return [{"f": f"{o['dt_fraction']:g}", "observable": o["observable"], "shift": o["shift"], "sd": o["sd"]}
+            for o in outside]
+
+
+def timed_values(timed: dict, paper: dict | None) -> dict:
     """The step check of the timed preparation (:func:`step_checks.timed`) for the chapter's verdict:
     ``case`` ("converged", "not-converged", "pending"), ``moved`` (each mean outside the finest step's seed
     scatter: ``f``, the factor as text, ``observable`` "e_UC3" / "e_UC1" / "n_l", ``shift`` and ``sd``, the
     shift of the mean and the finest step's seed standard deviation, in the observable's unit: void ratio or
-    cycles) and ``paper``, whether the same check at the paper's size is committed (``paper``: the dataset
-    of ``dt_timed_paper.nc``, None without it)."""
-    return {"case": timed["case"], "paper": paper is not None,
-            "moved": [{"f": f"{o['dt_fraction']:g}", "observable": o["observable"], "shift": o["shift"], "sd": o["sd"]}
-                      for o in timed["outside"]]}
+    cycles); and the same check at the paper's size (:func:`step_checks.timed_paper`, None or without rows
+    when ``dt_timed_paper.nc`` is not committed): ``paper`` (committed or not), ``paper_case``,
+    ``paper_done`` of ``paper_cases`` (cases finished) and ``paper_moved``."""
+    committed = paper is not None and paper.get("rows") is not None
+    return {"case": timed["case"], "moved": _moved(timed["outside"]), "paper": committed,
+            "paper_case": paper["case"] if committed else "pending",
+            "paper_done": paper["done"] if committed else 0, "paper_cases": paper["cases"] if committed else 0,
+            "paper_moved": _moved(paper["outside"]) if committed else []}

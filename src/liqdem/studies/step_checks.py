@@ -78,6 +78,7 @@ def load_all() -> dict:
 
 
 TIMED_FILES = ("dt_timed_uc3.nc", "dt_timed_cyclic.nc")
+TIMED_PAPER_FILE = "dt_timed_paper.nc"
 """The check of the preparation in physical time: UC3 (quick, seeds 1–10) and UC1-cyclic (quick, seeds 1–3)
 at the factors 0.2, 0.1 and 0.05, each file with the seeds it has run so far."""
 FINEST = 0.05
@@ -90,10 +91,32 @@ def timed(uc3, cyclic, words: dict) -> dict:
     for each other factor against it and for 0.2 against 0.1 (the rolling-scale plan's wording), ``case``
     ("converged": 0.2 the same as both smaller steps; "not-converged"; "pending" while one is incomplete),
     ``outside`` (:func:`outside_scatter` against the finest factor) and glue ``values``: the seeds done per
-    test and factor."""
+    test and factor (``timed_uc3_<f>``, ``timed_cyclic_<f>``: "k of n")."""
     if uc3 is None or cyclic is None:
-        return {"rows": None, "header": [], "verdicts": [], "values": {}, "case": "pending", "outside": []}
-    rows = dt_check.rows(uc3, cyclic)
+        return _no_check()
+    return _judged(dt_check.rows(uc3, cyclic), words, "timed")
+
+
+def timed_paper(ds, words: dict) -> dict:
+    """The same check at the paper's size, from ``dt_timed_paper.nc`` (UC3 and UC1-cyclic in one campaign
+    file, seeds 1–3, the factors 0.2, 0.1 and 0.05; None when not committed): as :func:`timed`, its glue
+    values named ``timed_paper_uc3_<f>`` / ``timed_paper_cyclic_<f>``, and ``done`` / ``cases`` (the cases
+    finished of the grid's)."""
+    if ds is None:
+        return {**_no_check(), "done": 0, "cases": 0}
+    rows = dt_check.rows(ds)
+    out = _judged(rows, words, "timed_paper")
+    n = [len(r["seeds_of"][k]) for r in rows for k in ("e_UC3", "n_l")]
+    ok = [int(np.isfinite(np.asarray(r[k], float)).sum()) for r in rows for k in ("e_UC3", "n_l")]
+    return {**out, "done": sum(ok), "cases": sum(n)}
+
+
+def _no_check() -> dict:
+    return {"rows": None, "header": [], "verdicts": [], "values": {}, "case": "pending", "outside": []}
+
+
+def _judged(rows: list[dict], words: dict, prefix: str) -> dict:
+    """:func:`timed`'s judgement of the rows of :func:`.dt_check.rows`; glue values named ``<prefix>_uc3_<f>``."""
     table, header = dt_check.table(rows, words, reference=FINEST)
     verdicts = [(f"{c['dt_fraction']:g} against {FINEST:g}", c["safe"])
                 for c in dt_check.compare(rows, reference=FINEST) if c["dt_fraction"] != FINEST]
@@ -103,7 +126,7 @@ def timed(uc3, cyclic, words: dict) -> dict:
     for r in rows:
         for k, test in (("e_UC3", "uc3"), ("n_l", "cyclic")):
             ok = [s for s, v in zip(r["seeds_of"][k], r[k]) if v == v]          # NaN: not done
-            done[f"timed_{test}_{r['dt_fraction']:g}"] = Plain(f"{len(ok)} of {len(r['seeds_of'][k])}")
+            done[f"{prefix}_{test}_{r['dt_fraction']:g}"] = Plain(f"{len(ok)} of {len(r['seeds_of'][k])}")
     of_default = [v for label, v in verdicts if label.startswith("0.2 ")]
     case = ("pending" if None in of_default else "converged" if all(of_default) else "not-converged")
     return {"rows": table, "header": header, "verdicts": verdicts, "values": done, "case": case,
