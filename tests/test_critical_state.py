@@ -183,3 +183,15 @@ def test_the_committed_end_states_give_the_chapter_one_row_per_s():
     usable = end["usable"].values == 1
     assert (end["p_min_window"].values[usable] >= critical_state_book.P_FLOOR).all()
     assert v["usable_case"] in ("exact", "mixed") and all(math.isfinite(r.csl.lam) for r in v["result"]["rows"])
+
+
+def test_the_derived_file_names_its_sources_by_campaign_and_records_its_own_commit(tmp_path):
+    d = tmp_path / "machine" / "specific" / "rolling_scale_map" / "cases"
+    d.mkdir(parents=True)
+    assert cs.source_name(d) == "rolling_scale_map/cases"
+    st = cs.EndState(20e3, 15e3, 0.8, 18e3, 13e3, 0.75, -0.1, -2.0, 800.0, 0.03, False, "flow")
+    row = {"rolling_limit_scale": 1.0, "mu_prep": 0.2, "seed": 1, "test": "UC3", "end": st, "p0": 100e3,
+           "void_ratio_before_shear": 0.8, "end_reason": "", "git_commit": "abc"}
+    ds = cs.end_states_dataset([row], sources=[cs.source_name(d)])
+    assert ds.attrs["sources"] == "rolling_scale_map/cases" and str(tmp_path) not in str(ds.attrs)
+    assert ds.attrs["cases_git_commit"] == "abc" and ds.attrs["git_commit"] and ds.attrs["created"]

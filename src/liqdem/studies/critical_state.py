@@ -227,10 +227,11 @@ def end_states_dataset(rows: list[dict], sources=()):
     data["why"] = ("case", np.array([r["end"].why for r in rows], dtype=str), {"long_name": "why not usable"})
     data["end_reason"] = ("case", np.array([r["end_reason"] for r in rows], dtype=str))
     ds = xr.Dataset(data, coords={**coords, "case": np.arange(n)})
-    ds.attrs = {"kind": "derived", "title": "end states of monotonic tests (critical state, issue 32 item 5)",
+    from ..ncio import provenance
+    ds.attrs = {"kind": "derived", "title": "end states of monotonic tests (critical state line)",
                 "source": MODULE, "sources": " ".join(str(s) for s in sources),
                 "cases_git_commit": ", ".join(sorted({r["git_commit"] for r in rows})),
-                "window_axial_strain": WINDOW, "p_floor_pa": P_FLOOR, "stress_ratio_tol": ETA_TOL}
+                "window_axial_strain": WINDOW, "p_floor_pa": P_FLOOR, "stress_ratio_tol": ETA_TOL, **provenance()}
     return ds
 
 
@@ -241,7 +242,14 @@ def write_end_states(cases_dirs, out) -> Path:
     rows, _ = read_cases(cases_dirs)
     if not rows:
         raise ValueError(f"no monotonic history under {', '.join(map(str, cases_dirs))}")
-    return write_atomic(end_states_dataset(rows, sources=[Path(d).as_posix() for d in cases_dirs]), out)
+    return write_atomic(end_states_dataset(rows, sources=[source_name(d) for d in cases_dirs]), out)
+
+
+def source_name(cases_dir) -> str:
+    """A campaign's ``cases/`` folder as the derived file names it: ``<campaign>/cases`` (the campaign's
+    output folder and its cases, the same on every machine), not the path it had on the one that ran it."""
+    d = Path(cases_dir).resolve()
+    return f"{d.parent.name}/{d.name}"
 
 
 # --- the analysis per s ---------------------------------------------------------------------------------
