@@ -64,6 +64,10 @@ def test_campaign_runs_fails_one_resumes_and_combines(tmp_path, capsys):
         assert float(ok["axial_strain_at_p_min"].sel(seed=s)) == float(h["axial_strain"].values[i])
     assert ds["q_peak"].attrs["units"] == "Pa" and ds["void_ratio_before_shear"].attrs["units"] == "1"
     assert validate_file(r["dataset"]) == [] and ds.attrs["kind"] == "campaign"
+    # the commits of the cases it combines: those their histories record (the failed ones wrote none)
+    made_by = {xr.load_dataset(tmp_path / "out" / "cases" / f"test=UC1__seed={s}__scale=ci__boundary=walls" /
+                               "UC1.nc").attrs["git_commit"] for s in (1, 2)}
+    assert ds.attrs["source_commits"] == ", ".join(sorted(made_by))
     # re-run: the finished cases are skipped, the failed ones fail again, nothing else runs
     r2 = run_campaign(spec, workers=2, quiet=True)
     assert (r2["run"], r2["skipped"], r2["failed"]) == (0, 2, 2)

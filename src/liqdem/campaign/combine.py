@@ -96,6 +96,7 @@ def sample_measures(sample_file) -> dict | None:
     out["void_ratio_shell"] = porosity.void_ratio_profile(sim, 1.0, PROFILE_SHELLS)
     out["void_ratio"] = void_ratio(sim)
     out["n_particles"] = float(sim.n_particles)
+    out["git_commit"] = str(ds.attrs.get("git_commit", "unknown"))
     return out
 
 
@@ -116,6 +117,7 @@ def combine(spec: CampaignSpec, failed=frozenset(), missing=frozenset()):
     end = np.full(shape, "", dtype=object)
     response = np.full(shape, -1, dtype=np.int8)
     foreign = []
+    commits = set()                     # of the case files combined
     for pt in spec.cases():
         key = spec.key(pt)
         idx = tuple(coords[n].index(pt[n]) for n in dims)
@@ -140,6 +142,7 @@ def combine(spec: CampaignSpec, failed=frozenset(), missing=frozenset()):
             data["void_ratio_before_shear"][idx] = sm["void_ratio"]
             data["n_particles"][idx] = sm["n_particles"]
             status[idx] = 0
+            commits.add(sm["git_commit"])
             continue
         f = Path(spec.out) / "cases" / key / f"{pt['test']}.nc"
         ds, problems = open_checked(f, "history") if f.is_file() else (None, ["missing"])
@@ -159,6 +162,7 @@ def combine(spec: CampaignSpec, failed=frozenset(), missing=frozenset()):
         end[idx] = str(s.get("end_reason", ""))
         response[idx] = response_code(ds)
         status[idx] = 0
+        commits.add(str(ds.attrs.get("git_commit", "unknown")))
     out = xr.Dataset(coords={n: (n, np.array(coords[n], dtype=object if n in ("test", "scale") else None))
                              for n in dims})
     for n in dims:
@@ -180,6 +184,8 @@ def combine(spec: CampaignSpec, failed=frozenset(), missing=frozenset()):
                       "campaign_spec": json.dumps({"name": spec.name, "grid": {k: list(v) for k, v in spec.grid.items()},
                                                    "overrides": spec.overrides}),
                       "note": "combined campaign file (schema kind campaign)", **provenance()})
+    if commits:
+        out.attrs["source_commits"] = ", ".join(sorted(commits))
     if foreign:
         out.attrs["cases_of_another_configuration"] = json.dumps(sorted(foreign))
         import warnings

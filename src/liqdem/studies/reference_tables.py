@@ -103,14 +103,35 @@ def run_rows(hist: dict) -> tuple[list[list], list[str]]:
 
 def beyond_file_rows(d) -> tuple[list[list], list[str]]:
     """The committed campaign files of ``d``: kind, the dimensions it varies (:data:`GRID_DIMS`), the
-    commit that built it and when (UTC, to the minute)."""
+    commit that built it and when (UTC, to the minute), and the commits of the runs it was made from
+    (:func:`source_commits`; "–" where the file does not record them)."""
     rows = []
     for f in sorted(Path(d).glob("*.nc")):
         with xr.open_dataset(f) as ds:
             a = dict(ds.attrs)
             dims = ", ".join(f"{k} {v}" for k, v in ds.sizes.items() if k in GRID_DIMS)
-        rows.append([f.name, a.get("kind", "?"), dims, short_commit(a.get("git_commit", "?")), str(a.get("created", "?"))[:16]])
-    return rows, ["file", "kind", "grid", "git commit", "created (UTC)"]
+        rows.append([f.name, a.get("kind", "?"), dims, short_commit(a.get("git_commit", "?")),
+                     str(a.get("created", "?"))[:16], ", ".join(map(short_commit, source_commits(a))) or "–"])
+    return rows, ["file", "kind", "grid", "git commit", "created (UTC)", "runs made by"]
+
+
+def source_commits(attrs: dict) -> list[str]:
+    """The commits of the runs a committed file was made from, sorted: its ``source_commits`` (ensemble and
+    campaign files) or ``cases_git_commit`` (derived files), comma separated in the file; [] without."""
+    text = attrs.get("source_commits") or attrs.get("cases_git_commit") or ""
+    return sorted({c.strip() for c in str(text).split(",") if c.strip()})
+
+
+def dirty_files(d) -> list[str]:
+    """The committed files of ``d`` made from a checkout with uncommitted changes, or from runs that were
+    (a ``-dirty`` commit in ``git_commit`` or among :func:`source_commits`)."""
+    out = []
+    for f in sorted(Path(d).glob("*.nc")):
+        with xr.open_dataset(f) as ds:
+            a = dict(ds.attrs)
+        if any(str(c).endswith("-dirty") for c in [a.get("git_commit", "")] + source_commits(a)):
+            out.append(f.name)
+    return out
 
 
 def xfail_rows(test_file=None) -> tuple[list[list], list[str]]:
