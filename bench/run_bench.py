@@ -33,7 +33,9 @@ import time
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 sys.path.insert(0, HERE)
+sys.path.insert(0, os.path.join(ROOT, 'src'))
 import peers  # noqa: E402
+from liqdem.ncio import portable_path  # noqa: E402
 
 CODES = ('liqdem', 'liqdem-walls', 'yade', 'liggghts')
 OURS = ('liqdem', 'liqdem-walls')
@@ -574,7 +576,7 @@ def main(argv=None):
                     threads=threads, strain_rate=peers.AXIAL_STRAIN_RATE, clean_threshold=a.clean_threshold,
                     dt_rule='%.2f x Rayleigh time of the smallest particle' % peers.RAYLEIGH_FRACTION
                     if a.dt is None else 'fixed by --dt', quick=a.quick,
-                    dt={str(n): inp['dt'] for n, inp in inputs.items()}, packings=os.path.abspath(a.packings),
+                    dt={str(n): inp['dt'] for n, inp in inputs.items()}, packings=portable_path(os.path.abspath(a.packings)),
                     local_damping=peers.LOCAL_DAMPING, liggghts_restitution=peers.RESTITUTION,
                     ours_rolling=dict(stiffness_coefficient=2.0, coefficient=12.0, lever_arm='contact_radius'))
     for r in runs:

@@ -20,6 +20,9 @@ import time
 
 import xarray as xr
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "src"))
+from liqdem.ncio import portable_path  # noqa: E402
+
 
 def stages(d):
     rows = []
@@ -76,7 +79,7 @@ def main(argv=None):
     if a.make_wall:
         print(f"{'make data (measured outside)':42s} {'':6s} {'':9s} {a.make_wall:9.1f}  ({a.make_wall / 60:.1f} min)")
     if a.output:
-        doc = {"date_utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()), "data_dir": os.path.abspath(a.data_dir),
+        doc = {"date_utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()), "data_dir": portable_path(os.path.abspath(a.data_dir)),
                "nproc": os.cpu_count(), "stages": rows, "sum_of_stages_s": total, "make_data_wall_s": a.make_wall,
                "steps_total": sum(r["steps"] for r in rows),
                "particle_steps_total": sum(r["steps"] * r["n_particles"] for r in rows), "note": a.note}

@@ -13,6 +13,7 @@ from pathlib import Path
 
 import netCDF4
 import pytest
+import xarray as xr
 
 from liqdem import api, presets
 from liqdem.cli import main
@@ -280,3 +281,29 @@ def test_any_changed_value_of_a_state_is_refused(small_sample, sample_vars, tmp_
         assert problems and any("differ from what was written" in p or "non-finite" in p.lower() or "must" in p
                                 for p in problems), (name, k, bit, problems)
     check()
+
+
+def test_records_keep_paths_that_hold_on_any_machine():
+    from liqdem.ncio import portable_command, portable_path
+    assert portable_path("/tmp/clone7/x/src/liqdem/studies/sliding_check.py") == "src/liqdem/studies/sliding_check.py"
+    assert portable_path("/scratch/run/bench/packings") == "bench/packings"
+    assert portable_path("/scratch/run/data/paper") == "data/paper"
+    assert portable_path("/scratch/elsewhere/out.json") == "…/out.json"
+    assert portable_path("data/quick") == "data/quick"
+    assert portable_command(["/a/b/bench/run_bench.py", "--out", "/x/y.json", "-n", "2"]) == \
+        "bench/run_bench.py --out …/y.json -n 2"
+
+
+def test_no_committed_result_names_a_path_of_the_machine_that_made_it():
+    """The committed result files (book/data, bench/*.json, tests/data) carry no absolute path of the machine
+    that wrote them: provenance must read the same on every machine."""
+    import re
+    root = Path(__file__).resolve().parents[1]
+    files = [*root.glob("book/data/**/*.json"), *root.glob("bench/*.json")]
+    bad = [f"{f.relative_to(root)}: {m}" for f in files
+           for m in re.findall(r'"(/(?:tmp|root|work|home)/[^"]*)"', f.read_text(encoding="utf-8"))]
+    for f in [*root.glob("book/data/**/*.nc"), *root.glob("tests/data/*.nc")]:
+        with xr.open_dataset(f) as ds:
+            text = " ".join(str(v) for v in ds.attrs.values())
+        bad += [f"{f.relative_to(root)}: {m}" for m in re.findall(r"(?<![\w.])/(?:tmp|root|work|home)/\S+", text)]
+    assert bad == []

@@ -87,6 +87,31 @@ def source_diff_sha256() -> str:
     return hashlib.sha256(d.encode()).hexdigest()[:16] if d else ""
 
 
+def portable_path(path: str | os.PathLike) -> str:
+    """A path as a record of how a file was made can keep it on any machine: relative to the liqdem
+    checkout it lies in (``bench/packings``, ``src/liqdem/studies/sliding_check.py``; found by the
+    ``src/liqdem`` or ``bench`` folder in it, whichever clone it was), relative to the working folder
+    if under it, else its last component behind ``…/``. Text that is not an absolute path is returned as it is."""
+    text = os.fspath(path)
+    if not os.path.isabs(text):
+        return text
+    parts = Path(text).parts
+    for anchor in (("src", "liqdem"), ("bench",), ("book",), ("data",), ("tests",)):
+        for i in range(len(parts) - len(anchor), 0, -1):
+            if tuple(parts[i:i + len(anchor)]) == anchor:
+                return Path(*parts[i:]).as_posix()
+    try:
+        return Path(text).relative_to(Path.cwd()).as_posix()
+    except ValueError:
+        return f"…/{Path(text).name}"
+
+
+def portable_command(argv) -> str:
+    """A command line (``sys.argv``-like) with every absolute path made :func:`portable_path`, for the
+    provenance of a result file."""
+    return " ".join(portable_path(a) for a in argv)
+
+
 def provenance() -> dict[str, str]:
     """Provenance attributes of a file written now by this liqdem.
 

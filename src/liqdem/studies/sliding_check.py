@@ -295,8 +295,8 @@ def run_all(variants=None, yade: bool = True, progress=print) -> dict:
 
 
 def provenance(argv) -> dict:
-    from ..ncio import git_commit
-    return dict(git_commit=git_commit(), yade_version=sliding_peer.yade_version(), command=" ".join(argv),
+    from ..ncio import git_commit, portable_command
+    return dict(git_commit=git_commit(), yade_version=sliding_peer.yade_version(), command=portable_command(argv),
                 created=time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()), pack=str(PACK.relative_to(REPO)),
                 yade_script=str(YADE_SCRIPT.relative_to(REPO)), threads=os.environ.get("NUMBA_NUM_THREADS"))
 
