@@ -211,7 +211,7 @@ def test_fig_7_gets_one_point_per_cycle_of_the_cyclic_test():
     assert fig.axes[0].get_xscale() == "log" and len(fig.axes[0].lines) == 3 * 5 + 5
 
 
-# --------------------------------------------------------------------------- issue 35: counts, evidence, marks
+# --------------------------------------------------------------------------- counts, evidence, marks
 
 def test_the_seeds_each_file_ran_are_counted_from_the_file():
     size = xr.load_dataset(BEYOND / "size.nc")

@@ -1,5 +1,5 @@
-"""The critical state line and the state parameter ψ of the rolling-limit map (issue 32, item 5;
-liqdem.studies.critical_state)."""
+"""The critical state line and the state parameter ψ of the rolling-limit map
+(liqdem.studies.critical_state)."""
 
 import json
 import math

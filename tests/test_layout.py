@@ -95,3 +95,15 @@ def test_no_module_is_over_the_limit_without_a_reason():
     over = {m for m, n in lines.items() if n > MODULE_LINES}
     assert over - set(OVER_THE_LIMIT) == set(), {m: lines[m] for m in over - set(OVER_THE_LIMIT)}
     assert set(OVER_THE_LIMIT) - over == set(), "under the limit now: take them off OVER_THE_LIMIT"
+
+
+def test_no_code_names_an_issue_number():
+    """Which issue asked for a change belongs in git and the book's appendix, not in the code: no module or
+    test names one ("issue 32", "#35")."""
+    import re
+    root = PKG.parents[1]
+    hits = [f"{p.relative_to(root)}:{i}" for p in [*PKG.rglob("*.py"), *(root / "tests").rglob("*.py")]
+            if p.name != "test_layout.py"          # this test names the pattern
+            for i, line in enumerate(p.read_text(encoding="utf-8").splitlines(), 1)
+            if re.search(r"\bissues?\s*#?\d+|\(#\d+\)", line, re.I)]
+    assert hits == []

@@ -1,5 +1,5 @@
-"""The critical state line of the rolling-limit map and the state parameter ψ (issue 32, item 5 of
-``book/campaigns/rolling_scale.md``).
+"""The critical state line of the rolling-limit map and the state parameter ψ (the plan
+``book/campaigns/rolling_scale.md`` asks for them).
 
 From the end of every undrained monotonic test of a map (UC3 at quick scale, one history file per case):
 

@@ -210,7 +210,7 @@ def mu_prep_per_scale(files, targets: dict) -> dict:
 
 
 OTHER_READING = (0.783, 0.792)
-"""Issue 32 item 7: if the paper's e was read in a measurement sphere, the interior boundary must lie in
+"""The other reading of e: if the paper's e was read in a measurement sphere, the interior boundary must lie in
 this range (the paper's UC2 and UC3 e); the map says whether any s puts it there, deciding nothing."""
 
 

@@ -149,7 +149,7 @@ def variant_table(d: dict, picks=VARIANT_PICKS) -> tuple[list, list]:
 
 def rolling_count_table(d: dict, sample: str = "UC3_rolling") -> tuple[list, list]:
     """The rolling-limit fraction (%) three ways in a sample sheared with its spring, γ > 0: measured
-    (``measure.limit_status`` at the data's commit: δ from the current branch before issue 32's fix), δ from F_n
+    (``measure.limit_status`` at the data's commit: δ from the current branch before the fix of the overlap it reads), δ from F_n
     (that of the last force evaluation, what ``limit_status`` takes since the fix), and the kernel's flag."""
     rows = [[f"{100 * r['shear_strain']:.0f}", f"{r['p'] / 1e3:.1f}", _pc(r["rolling_limit_fraction"]),
              _pc(r["rolling_limit_fraction_fn_overlap"]), _pc(r["rolling_kernel_flag_fraction"])]

@@ -1,4 +1,4 @@
-"""Is the sliding fraction of the micromechanics chapter the contact law's or a bug's? (issue 32, item 6)
+"""Is the sliding fraction of the micromechanics chapter the contact law's or a bug's?
 
 The chapter reports 67–76 % of the contacts at the Coulomb cap over shear strains of 2–10 %.  A contact
 counts as sliding in :func:`liqdem.measure.limit_status` when |F_s| ≥ (1 − ε)·μF_n from the stored
@@ -134,7 +134,7 @@ def rolling_limit_check(sim, c) -> dict:
     """The rolling-limit fraction two more ways for the contacts ``c`` (measure.contact_arrays) of ``sim`` (1):
     the kernel's flag (status bit 1: the trial moment of the last step above its cap), and |M_r| ≥ (1 − 1e-3)·L_r·F_n
     with the lever's overlap δ taken from F_n by Hertz (δ of the last force evaluation, as the kernel's cap).  The
-    latter is measure.limit_status's bit 1 since issue 32 fixed it, so it equals the measured
+    latter is measure.limit_status's bit 1 since its overlap was fixed, so it equals the measured
     ``rolling_limit_fraction``; in a file made before the fix, the measured fraction took δ from the current branch
     (the positions after the last update) and the two differ."""
     from ..measure import limit_status
