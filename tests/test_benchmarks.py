@@ -137,3 +137,18 @@ def test_the_time_to_solution_records_give_their_dates_and_cores():
     assert repr(v["tts_date"]) == committed["tts"]["date_utc"][:10]
     assert repr(v["tried_date"]) == committed["tried"]["date_utc"][:10]
     assert repr(v["tts_nproc"]) == str(committed["tts"]["nproc"])
+
+
+def test_the_workload_is_read_from_the_records(tmp_path):
+    import gzip
+
+    from liqdem.studies import benchmarks as bm
+    p = tmp_path / "walls_3.txt.gz"
+    with gzip.open(p, "wt") as f:          # box 1 × 1 × 1 m: one sphere inside, one over x = 0, one over z = 1
+        f.write("# box 1 1 1\n# N 3\n0.5 0.5 0.5 0.1\n0.05 0.5 0.5 0.1\n0.5 0.5 0.95 0.1\n")
+    assert bm.wall_contacts(p) == (2, 3)
+    b = bm.load()
+    v = bm.workload_values(b)
+    peers = {r["n_particles"] for r in b["results"]["records"] if r["code"] in ("yade", "liggghts")}
+    assert v["wl_peer_sizes"].text.replace(" ", "").replace("and", ",").split(",") == [str(n) for n in sorted(peers)]
+    assert v["wl_damping"].text == f"{b['results']['settings']['local_damping']:g}"

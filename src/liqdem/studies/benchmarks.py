@@ -243,3 +243,38 @@ def record_dates(b: dict) -> dict:
     tts, tried = clean_run(b.get("tts")), clean_run(b.get("tried"))
     return {"tts_date": tts["tts_date"], "tts_nproc": tts["tts_nproc"],
             "tried_date": tried["tts_date"], "tried_nproc": tried["tts_nproc"]}
+
+
+def wall_contacts(packing) -> tuple[int, int]:
+    """(spheres that overlap a wall, spheres) of a walled packing file (``bench/packings/walls_N.txt.gz``:
+    a ``# box Lx Ly Lz`` line (m), then x y z r per sphere (m), the walls at 0 and L on each axis)."""
+    import gzip
+
+    import numpy as np
+    with gzip.open(packing, "rt") as f:
+        box = np.array([float(v) for v in f.readline().split()[2:5]])
+    a = np.loadtxt(packing)
+    x, r = a[:, :3], a[:, 3:4]
+    return int((((x - r) < 0) | ((x + r) > box)).any(axis=1).sum()), len(a)
+
+
+def workload_values(b: dict) -> dict:
+    """The benchmark's workload as the chapter states it, from its records (:func:`load`): ``wl_peer_sizes``
+    (the particle counts the peers ran, "2000 and 13 528"), ``wl_own_sizes`` (those only ours ran, "54 112";
+    "" for none), ``wl_damping`` (the local damping of ours and YADE), ``prof_n`` (the profiled packing's
+    particles), ``wl_paper_n`` (the paper's, :data:`N_PAPER`) and ``wall_touch`` / ``wall_n`` (spheres overlapping a wall in the walled packing, of all)."""
+    from .status_tables import particles
+    from .tables import and_list
+    recs = b["results"]["records"]
+    peers = sorted({r["n_particles"] for r in recs if r["code"] in ("yade", "liggghts")})
+    own = sorted({r["n_particles"] for r in recs} - set(peers))
+    out = {"wl_peer_sizes": Plain(and_list([particles(n) for n in peers])),
+           "wl_own_sizes": Plain(and_list([particles(n) for n in own])),
+           "wl_damping": Plain(f"{b['results']['settings']['local_damping']:g}"), "wl_paper_n": Plain(particles(N_PAPER))}
+    if b.get("profile"):
+        out["prof_n"] = Plain(particles(b["profile"]["records"][0]["n_particles"]))
+    walled = bench_dir() / "packings" / f"walls_{max(peers)}.txt.gz"
+    if walled.exists():
+        touch, n = wall_contacts(walled)
+        out.update({"wall_touch": Plain(particles(touch)), "wall_n": Plain(particles(n))})
+    return out
