@@ -98,3 +98,12 @@ def test_book_words_files_are_well_formed_and_used(path):
                 f"{path.name} {section}/{key} is glued but no role of {path.stem}.md reads it"
             assert all(re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*", f.split(":")[0].split("!")[0].split(".")[0].split("[")[0])
                        for f in _fields(entry)), f"{path.name} {section}/{key}: a field that is not a name"
+
+
+def test_the_undrained_ensembles_are_worded_per_ensemble():
+    from liqdem.studies import monotonic
+    h = {"ensembles": {"quick": ("run", {"letters": "UC1 DDD", "n": 3, "match": 7, "decided": 9}),
+                       "paper": ("not-run", {"match": 0, "decided": 0})}}
+    got = words.sentences("undrained", "setup", monotonic.ensemble_values(h))
+    assert got["u_quick"].text == "UC1 DDD (3 seeds)" and got["u_paper"].text == "not run yet"
+    assert got["u_match_quick"].text == "7 of 9 (test, seed) cases" and got["u_match_paper"].text == "–"

@@ -131,3 +131,14 @@ def rate(paper, half) -> dict:
 def early_limits(hist: dict, var: str = "q", gamma: float = 0.10) -> float:
     """The largest ``var`` of the three tests up to shear strain ``gamma`` (the variable's units)."""
     return max(float(hist[t][var].where(hist[t]["shear_strain"] < gamma).max()) for t in MONOTONIC)
+
+
+def ensemble_values(h: dict) -> dict:
+    """The ensembles of :func:`headline` flattened for the chapter's words: per ensemble ``name``,
+    ``<name>_case`` ("run" / "not-run"), ``<name>_decided_any`` and its values as ``<name>_letters``,
+    ``<name>_n``, ``<name>_match``, ``<name>_decided``."""
+    out = {}
+    for name, (case, v) in h["ensembles"].items():
+        out.update({f"{name}_{k}": x for k, x in v.items()})
+        out.update({f"{name}_case": case, f"{name}_decided_any": v["decided"] > 0})
+    return out
