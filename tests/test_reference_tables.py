@@ -35,14 +35,14 @@ def test_file_tables(tmp_path):
     xr.Dataset({"a": ("seed", [1.0, 2.0])}, attrs={"kind": "ensemble", "git_commit": "0123456789abcdef",
                                                   "created": "2026-12-24T10:11:12+00:00"}).to_netcdf(tmp_path / "e.nc")
     rows, _ = ref.beyond_file_rows(tmp_path)
-    assert rows == [["e.nc", "ensemble", "seed 2", "0123456789", "2026-12-24T10:11", "–"]]
+    assert rows == [["e.nc", "0123456789", "–", "ensemble", "seed 2", "2026-12-24T10:11"]]
     assert ref.dirty_files(tmp_path) == []
     xr.Dataset(attrs={"kind": "ensemble", "git_commit": "0123456789abcdef", "created": "2026-12-24T10:11:12+00:00",
                       "source_commits": "fedcba9876543210-dirty, 0123456789abcdef"}).to_netcdf(tmp_path / "f.nc")
     xr.Dataset(attrs={"kind": "derived", "git_commit": "0123456789abcdef-dirty", "created": "2026-12-24T10:11:12+00:00",
                       "cases_git_commit": "0123456789abcdef"}).to_netcdf(tmp_path / "g.nc")
     rows, header = ref.beyond_file_rows(tmp_path)
-    assert header[-1] == "runs made by" and rows[1][-1] == "0123456789, fedcba9876-dirty" and rows[2][-1] == "0123456789"
+    assert header[2] == "runs made by" and rows[1][2] == "0123456789, fedcba9876-dirty" and rows[2][2] == "0123456789"
     assert ref.dirty_files(tmp_path) == ["f.nc", "g.nc"]
     for f in ("f.nc", "g.nc"):
         (tmp_path / f).unlink()

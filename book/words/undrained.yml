@@ -8,7 +8,7 @@ setup:
   u_match_paper: {case: paper_decided_any, true: "{paper_match} of {paper_decided} (test, seed) cases", false: "–"}
 
 rate:
-  ps_seeds: {case: seeds_known, true: "{ps_seeds}", false: – (not run yet)}
+  ps_seeds: {case: seeds_known, true: "{seeds}", false: – (not run yet)}
   ps_reading:
     case: case
     none: not run yet

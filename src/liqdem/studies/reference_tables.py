@@ -102,17 +102,18 @@ def run_rows(hist: dict) -> tuple[list[list], list[str]]:
 
 
 def beyond_file_rows(d) -> tuple[list[list], list[str]]:
-    """The committed campaign files of ``d``: kind, the dimensions it varies (:data:`GRID_DIMS`), the
-    commit that built it and when (UTC, to the minute), and the commits of the runs it was made from
-    (:func:`source_commits`; "–" where the file does not record them)."""
+    """The committed campaign files of ``d``: the commit that built it, the commits of the runs it was made
+    from (:func:`source_commits`; "–" where the file does not record them), its kind, the dimensions it
+    varies (:data:`GRID_DIMS`) and when it was made (UTC, to the minute)."""
     rows = []
     for f in sorted(Path(d).glob("*.nc")):
         with xr.open_dataset(f) as ds:
             a = dict(ds.attrs)
             dims = ", ".join(f"{k} {v}" for k, v in ds.sizes.items() if k in GRID_DIMS)
-        rows.append([f.name, a.get("kind", "?"), dims, short_commit(a.get("git_commit", "?")),
-                     str(a.get("created", "?"))[:16], ", ".join(map(short_commit, source_commits(a))) or "–"])
-    return rows, ["file", "kind", "grid", "git commit", "created (UTC)", "runs made by"]
+        rows.append([f.name, short_commit(a.get("git_commit", "?")),
+                     ", ".join(map(short_commit, source_commits(a))) or "–", a.get("kind", "?"), dims,
+                     str(a.get("created", "?"))[:16]])
+    return rows, ["file", "git commit", "runs made by", "kind", "grid", "created (UTC)"]
 
 
 def source_commits(attrs: dict) -> list[str]:
