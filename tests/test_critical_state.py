@@ -195,3 +195,11 @@ def test_the_derived_file_names_its_sources_by_campaign_and_records_its_own_comm
     ds = cs.end_states_dataset([row], sources=[cs.source_name(d)])
     assert ds.attrs["sources"] == "rolling_scale_map/cases" and str(tmp_path) not in str(ds.attrs)
     assert ds.attrs["cases_git_commit"] == "abc" and ds.attrs["git_commit"] and ds.attrs["created"]
+
+
+def test_the_derived_file_is_valid_against_the_schema(tmp_path):
+    from liqdem.schema import validate_dataset
+    st = cs.EndState(20e3, 15e3, 0.8, 18e3, 13e3, 0.75, -0.1, -2.0, 800.0, 0.03, False, "flow")
+    row = {"rolling_limit_scale": 1.0, "mu_prep": 0.2, "seed": 1, "test": "UC3", "end": st, "p0": 100e3,
+           "void_ratio_before_shear": 0.8, "end_reason": "", "git_commit": "abc"}
+    assert validate_dataset(cs.end_states_dataset([row], sources=["rolling_scale_map/cases"])) == []

@@ -2,7 +2,7 @@
 
 The canonical, machine-readable schema is ``data_schema/schema.json`` in the
 source tree (``data_schema/README.md`` is its rendered, human-readable page).
-Five kinds of file exist:
+Six kinds of file exist:
 
 ``history``
     the time history of one element test (dimension ``record``);
@@ -13,7 +13,9 @@ Five kinds of file exist:
 ``campaign``
     the combined summaries of a campaign on its grid;
 ``ensemble``
-    a compact file of the book's *Beyond the paper* chapter.
+    a compact file of the book's *Beyond the paper* chapter;
+``derived``
+    a small file a studies module derives from campaigns' case histories (the critical-state end states).
 
 A kind may ``extend`` another (it has all of that kind's dimensions, variables and attributes,
 its own entries of the same name replacing them); a variable whose ``dims`` are ``null`` may use

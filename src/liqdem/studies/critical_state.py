@@ -215,7 +215,10 @@ def end_states_dataset(rows: list[dict], sources=()):
     files record (``cases_git_commit``, sorted, comma-separated when several)."""
     import xarray as xr
     n = len(rows)
-    coords = {k: ("case", np.array([r[k] for r in rows], dtype=t))
+    names = {"rolling_limit_scale": "factor s on the rolling limit", "mu_prep": "friction coefficient of the preparation",
+             "seed": "packing seed", "test": "test"}
+    coords = {k: ("case", np.array([r[k] for r in rows], dtype=t),
+                  {"long_name": names[k], **({"units": "1"} if t is not str else {})})
               for k, t in (("rolling_limit_scale", float), ("mu_prep", float), ("seed", np.int64), ("test", str))}
     data = {name: ("case", np.array([getattr(r["end"], f) for r in rows], float), {"units": u, "long_name": ln})
             for name, (f, u, ln) in END_VARS.items()}
@@ -226,7 +229,7 @@ def end_states_dataset(rows: list[dict], sources=()):
                       {"units": "1", "long_name": "end state usable as a critical state (1) or not (0)"})
     data["why"] = ("case", np.array([r["end"].why for r in rows], dtype=str), {"long_name": "why not usable"})
     data["end_reason"] = ("case", np.array([r["end_reason"] for r in rows], dtype=str))
-    ds = xr.Dataset(data, coords={**coords, "case": np.arange(n)})
+    ds = xr.Dataset(data, coords={**coords, "case": ("case", np.arange(n), {"units": "1", "long_name": "case number"})})
     from ..ncio import provenance
     ds.attrs = {"kind": "derived", "title": "end states of monotonic tests (critical state line)",
                 "source": MODULE, "sources": " ".join(str(s) for s in sources),
