@@ -37,7 +37,9 @@ def words_dir() -> Path:
 
 
 @lru_cache(maxsize=None)
-def _load(path: str) -> dict:
+def _load(path: str, mtime_ns: int = 0) -> dict:
+    """The parsed file, cached by path and modification time (an edited words file is read again, e.g. in
+    a notebook session that re-runs a cell)."""
     import yaml
     with open(path, encoding="utf-8") as f:
         doc = yaml.safe_load(f) or {}
@@ -48,7 +50,8 @@ def _load(path: str) -> dict:
 
 def load(page: str, folder: Path | None = None) -> dict:
     """The sections of ``<folder>/<page>.yml`` (``folder``: :func:`words_dir`)."""
-    return _load(str((folder or words_dir()) / f"{page}.yml"))
+    path = (folder or words_dir()) / f"{page}.yml"
+    return _load(str(path), path.stat().st_mtime_ns if path.exists() else 0)
 
 
 def _choose(entry: dict, values: dict, where: str) -> str:
