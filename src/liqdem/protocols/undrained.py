@@ -198,18 +198,41 @@ def _advance_to_check(sim, check_every, stop=None) -> bool:
     return sim.run(check_every - sim.step % check_every, stop=stop)
 
 
-class _Checkpointer:
-    def __init__(self, out, every_s, seed):
-        self.out, self.every_s, self.seed = out, every_s, seed
-        self.last = time.monotonic()
+MAX_CHECKPOINT_SHARE = 0.05
+"""The largest share of a run's wall-clock time spent writing checkpoints when ``every_s`` > 0."""
+
+
+class Checkpointer:
+    """When to write a checkpoint: ``every_s`` wall-clock seconds after the last one (0: at every
+    decision; None: never), and never sooner than a gap that keeps the writes at
+    :data:`MAX_CHECKPOINT_SHARE` of the wall time (a checkpoint holds the whole history so far, so a long
+    cyclic test at the paper's size writes tens of MB each time).  When checkpoints are written never
+    changes what the run computes: decisions fall on absolute step multiples."""
+
+    def __init__(self, out, every_s, seed, clock=time.monotonic):
+        self.out, self.every_s, self.seed, self.clock = out, every_s, seed, clock
+        self.last = clock()
+        self.gap = every_s
+
+    def due(self, force=False) -> bool:
+        """True when a checkpoint should be written now."""
+        if self.out is None or self.every_s is None:
+            return False
+        return force or self.clock() - self.last >= self.gap
+
+    def wrote(self, started: float):
+        """Account for a write that began at ``started`` (the clock's reading) and ended now."""
+        self.last = self.clock()
+        write_s = self.last - started
+        if self.every_s > 0:
+            self.gap = max(self.every_s, write_s * (1.0 - MAX_CHECKPOINT_SHARE) / MAX_CHECKPOINT_SHARE)
 
     def maybe(self, sim, rec, state, force=False):
         raise_if_interrupted()        # a Ctrl-C held by the command ends the run here, between writes
-        if self.out is None or self.every_s is None:
-            return
-        if force or time.monotonic() - self.last >= self.every_s:
+        if self.due(force):
+            started = self.clock()
             save_partial(self.out, sim, rec, state.to_dict(), self.seed)
-            self.last = time.monotonic()
+            self.wrote(started)
 
 
 def _restore(checkpoint_to, resume, state_class):
@@ -241,7 +264,7 @@ def run_monotonic(sim, cfg: MonotonicConfig, *, checkpoint_to=None, checkpoint_e
         rec.record(m)
         state = MonotonicState(p0=m.p)
         state.next_snap = _snap(sim, rec, m, cfg.snapshot_shear_strains, 0)
-    ck = _Checkpointer(checkpoint_to, checkpoint_every_s, seed)
+    ck = Checkpointer(checkpoint_to, checkpoint_every_s, seed)
     while not state.end:
         stopped = _advance_to_check(sim, cfg.check_every, ("axial_strain_above", cfg.axial_strain_max))
         s = sim.load_state()          # decisions on p', q, strains; the full measurement only to record
@@ -296,7 +319,7 @@ def run_cyclic(sim, cfg: CyclicConfig, *, checkpoint_to=None, checkpoint_every_s
         rec.snapshot(sim)
         wave = _square_wave(sim, cfg, state.p0)
         sim.control = wave.control(1)
-    ck = _Checkpointer(checkpoint_to, checkpoint_every_s, seed)
+    ck = Checkpointer(checkpoint_to, checkpoint_every_s, seed)
     while not state.end:
         sign = state.sign
         reached = _advance_to_check(sim, cfg.check_every, wave.stop(sign))
