@@ -19,14 +19,8 @@ bench/results_quick.{md,json} so that a smoke test does not replace a full run.
 from __future__ import annotations
 
 import argparse
-import datetime as _dt
 import json
 import os
-import platform
-import re
-import shutil
-import statistics
-import subprocess
 import sys
 import time
 
@@ -35,216 +29,18 @@ ROOT = os.path.dirname(HERE)
 sys.path.insert(0, HERE)
 sys.path.insert(0, os.path.join(ROOT, 'src'))
 import peers  # noqa: E402
+from host import (Log, check_ours, dpkg_version, ensure_peers, have, machine_info,  # noqa: E402
+                  run_monitored, wait_for_quiet, write_atomic)
+from report import markdown, summarise  # noqa: E402
 from liqdem.ncio import portable_path  # noqa: E402
 
 CODES = ('liqdem', 'liqdem-walls', 'yade', 'liggghts')
 OURS = ('liqdem', 'liqdem-walls')
 APT_PACKAGES = ('yade', 'liggghts', 'openmpi-bin', 'time')
-HZ = os.sysconf('SC_CLK_TCK')
-
-
-# ---------------------------------------------------------------------------
-# small utilities
-# ---------------------------------------------------------------------------
-def write_atomic(path: str, text: str) -> None:
-    tmp = '%s.tmp.%d' % (path, os.getpid())
-    with open(tmp, 'w') as f:
-        f.write(text)
-        f.flush()
-        os.fsync(f.fileno())
-    os.replace(tmp, path)
-
-
-class Log:
-    def __init__(self, path=None):
-        self.f = open(path, 'a') if path else None
-
-    def __call__(self, *args):
-        s = ' '.join(str(a) for a in args)
-        print(s, flush=True)
-        if self.f:
-            self.f.write(s + '\n')
-            self.f.flush()
 
 
 def int_list(s: str):
     return [int(x) for x in s.replace(' ', '').split(',') if x]
-
-
-def dpkg_version(pkg: str):
-    try:
-        out = subprocess.run(['dpkg-query', '-W', '-f=${Status}|${Version}', pkg], capture_output=True, text=True)
-    except OSError:
-        return None
-    if out.returncode != 0 or 'install ok installed' not in out.stdout:
-        return None
-    return out.stdout.split('|', 1)[1]
-
-
-def machine_info():
-    info = dict(nproc=os.cpu_count(), date_utc=_dt.datetime.now(_dt.timezone.utc).strftime('%Y-%m-%dT%H:%M:%SZ'),
-                platform=platform.platform(), python=platform.python_version())
-    try:
-        info['affinity_cpus'] = len(os.sched_getaffinity(0))
-    except (AttributeError, OSError):
-        pass
-    try:
-        with open('/proc/cpuinfo') as f:
-            txt = f.read()
-        m = re.search(r'^model name\s*:\s*(.*)$', txt, re.M)
-        info['cpu_model'] = m.group(1).strip() if m else platform.processor()
-        m = re.search(r'^cpu MHz\s*:\s*(.*)$', txt, re.M)
-        if m:
-            info['cpu_mhz'] = float(m.group(1))
-    except OSError:
-        info['cpu_model'] = platform.processor()
-    try:
-        with open('/proc/meminfo') as f:
-            m = re.search(r'MemTotal:\s*(\d+)', f.read())
-        info['mem_total_gb'] = round(int(m.group(1)) / 1024 ** 2, 1)
-    except (OSError, AttributeError):
-        pass
-    info['packages'] = {p: dpkg_version(p) for p in ('yade', 'liggghts', 'openmpi-bin')}
-    return info
-
-
-# ---------------------------------------------------------------------------
-# peers: installation
-# ---------------------------------------------------------------------------
-def have(tool: str) -> bool:
-    return shutil.which(tool) is not None or (tool.startswith('/') and os.access(tool, os.X_OK))
-
-
-def ensure_peers(codes, threads, no_install: bool, log) -> dict:
-    """Install missing peer packages with apt-get (update once).  Returns {code: reason} for
-    peers that remain unusable; never raises."""
-    wanted = {}
-    if 'yade' in codes:
-        wanted['yade'] = 'yade'
-    if 'liggghts' in codes:
-        wanted['liggghts'] = 'liggghts'
-        if any(t > 1 for t in threads):
-            wanted['openmpi-bin'] = 'mpirun'
-    wanted['time'] = '/usr/bin/time'
-    missing = [pkg for pkg, tool in wanted.items() if not have(tool)]
-    if missing and no_install:
-        log('# --no-install: not installing', ' '.join(missing))
-    elif missing:
-        log('# installing with apt-get:', ' '.join(missing))
-        env = dict(os.environ, DEBIAN_FRONTEND='noninteractive')
-        try:
-            r = subprocess.run(['apt-get', 'update', '-q'], capture_output=True, text=True, env=env, timeout=900)
-            if r.returncode != 0:
-                log('# apt-get update failed (rc %d): %s' % (r.returncode, r.stderr.strip()[-300:]))
-            for pkg in missing:      # one at a time: one failure must not block the others
-                r = subprocess.run(['apt-get', 'install', '-y', '-q', pkg], capture_output=True, text=True,
-                                   env=env, timeout=1800)
-                if r.returncode != 0:
-                    log('# WARNING: apt-get install %s failed (rc %d): %s' % (pkg, r.returncode,
-                                                                             r.stderr.strip()[-300:]))
-        except (OSError, subprocess.TimeoutExpired) as e:
-            log('# WARNING: apt-get not usable: %s' % e)
-    unusable = {}
-    if 'yade' in codes and not have('yade'):
-        unusable['yade'] = 'yade not installed'
-    if 'liggghts' in codes and not have('liggghts'):
-        unusable['liggghts'] = 'liggghts not installed'
-    if not have('/usr/bin/time'):
-        log('# WARNING: /usr/bin/time missing: peak RSS is taken from wait4() instead')
-    return unusable
-
-
-def check_ours(python: str, log):
-    """Is the engine importable by the interpreter that will run it?  Returns None or a reason."""
-    code = ('import sys; sys.path.insert(0, %r); '
-            'import numba; from liqdem.simulation import Simulation; '
-            'from liqdem.control import CellControl, AxisControl' % os.path.join(ROOT, 'src'))
-    try:
-        r = subprocess.run([python, '-c', code], capture_output=True, text=True, timeout=300)
-    except (OSError, subprocess.TimeoutExpired) as e:
-        return str(e)
-    if r.returncode != 0:
-        lines = [l for l in r.stderr.strip().splitlines() if l.strip()]
-        return lines[-1] if lines else 'import failed (rc %d)' % r.returncode
-    return None
-
-
-# ---------------------------------------------------------------------------
-# contention monitor
-# ---------------------------------------------------------------------------
-def busy_seconds() -> float:
-    """CPU-seconds spent non-idle by the whole machine since boot (user..steal, /proc/stat)."""
-    with open('/proc/stat') as f:
-        v = [int(x) for x in f.readline().split()[1:9]]
-    v += [0] * (8 - len(v))
-    return (sum(v) - v[3] - v[4]) / HZ       # minus idle and iowait
-
-
-def other_load(sample_s: float) -> float:
-    """Cores used by other processes over sample_s seconds (we run nothing meanwhile)."""
-    b0 = busy_seconds()
-    time.sleep(sample_s)
-    return (busy_seconds() - b0) / sample_s
-
-
-def wait_for_quiet(max_wait: float, threshold: float):
-    """Wait up to max_wait seconds for other processes to use < threshold cores.  Returns
-    (load seen last, seconds waited)."""
-    t0 = time.time()
-    load = other_load(1.0)
-    while load > threshold and time.time() - t0 < max_wait:
-        load = other_load(2.0)
-    return load, time.time() - t0
-
-
-def parse_time_v(text: str) -> dict:
-    def grab(pat, conv=float):
-        m = re.search(pat, text)
-        return conv(m.group(1)) if m else None
-    rss_kb = grab(r'Maximum resident set size \(kbytes\):\s*(\d+)', int)
-    return dict(user_s=grab(r'User time \(seconds\):\s*([\d.]+)'), sys_s=grab(r'System time \(seconds\):\s*([\d.]+)'),
-                peak_rss_mb=rss_kb / 1024.0 if rss_kb is not None else None)
-
-
-def run_monitored(cmd, logfile, cwd, env, timeout):
-    """Run cmd (stdout+stderr to logfile) under /usr/bin/time -v; measure foreign CPU use.
-
-    Returns dict(rc, text, proc_wall_s, own_cpu_s, other_cores, peak_rss_mb, timed_out)."""
-    tv_file = logfile + '.timev'
-    full = (['/usr/bin/time', '-v', '-o', tv_file] + cmd) if have('/usr/bin/time') else list(cmd)
-    b0 = busy_seconds()
-    t0 = time.time()
-    timed_out = False
-    with open(logfile, 'w') as lf:
-        p = subprocess.Popen(full, cwd=cwd, env=env, stdout=lf, stderr=subprocess.STDOUT, start_new_session=True)
-        while True:
-            pid, status, ru = os.wait4(p.pid, os.WNOHANG)
-            if pid == p.pid:
-                break
-            if time.time() - t0 > timeout:
-                timed_out = True
-                try:
-                    os.killpg(p.pid, 9)      # the group we created for this run only
-                except ProcessLookupError:
-                    pass
-                pid, status, ru = os.wait4(p.pid, 0)
-                break
-            time.sleep(0.02)
-    p.returncode = os.waitstatus_to_exitcode(status)
-    wall = time.time() - t0
-    busy = busy_seconds() - b0
-    own = ru.ru_utime + ru.ru_stime                  # the process tree we started (children waited for)
-    rss = ru.ru_maxrss / 1024.0
-    if os.path.exists(tv_file):
-        with open(tv_file, errors='replace') as f:
-            tv = parse_time_v(f.read())
-        if tv['peak_rss_mb'] is not None:
-            rss = tv['peak_rss_mb']
-    with open(logfile, errors='replace') as f:
-        text = f.read()
-    other = max(0.0, (busy - own) / wall) if wall > 0 else float('nan')
-    return dict(rc=p.returncode, text=text, proc_wall_s=wall, own_cpu_s=own, other_cores=other,
-                peak_rss_mb=rss, timed_out=timed_out)
 
 
 # ---------------------------------------------------------------------------
@@ -311,102 +107,6 @@ def one_run(code, n, t, rep, inp, a, python, dirs, log):
     else:
         log('  %-24s FAILED: %s (log %s)' % (tag, rec['error'], rec['log']))
     return rec
-
-
-# ---------------------------------------------------------------------------
-# summary
-# ---------------------------------------------------------------------------
-def summarise(runs, confs, steps):
-    records = []
-    for code, n, t in confs:
-        rs = [r for r in runs if (r['code'], r['n_particles'], r['threads']) == (code, n, t)]
-        ok = [r for r in rs if r.get('ok')]
-        clean = [r for r in ok if r['clean']]
-        use = clean or ok
-        rec = dict(code=code, n_particles=n, threads=t, steps=steps, clean_runs=len(clean), all_runs=len(ok),
-                   failed_runs=len(rs) - len(ok), statistics_over='clean runs' if clean else
-                   ('all runs (none clean)' if ok else 'none'))
-        if use:
-            walls = [r['wall_s'] for r in use]
-            med = statistics.median(walls)
-            rec.update(dt=use[0]['dt'], wall_s=med, wall_s_min=min(walls), s_per_step=med / steps,
-                       particle_steps_per_s=n * steps / med, particle_steps_per_s_best=n * steps / min(walls),
-                       peak_rss_mb=max(r['peak_rss_mb'] or 0 for r in ok) or None)
-            for key in ('contacts_per_particle', 'p_end_pa', 'neighbour_rebuilds', 'porosity_end'):
-                vals = [r[key] for r in ok if r.get(key) is not None]
-                if vals:
-                    rec[key] = statistics.median(vals)
-        else:
-            rec.update(dt=None, wall_s=None, particle_steps_per_s=None, peak_rss_mb=None)
-            errs = [r.get('error') for r in rs if r.get('error')]
-            if errs:
-                rec['error'] = errs[-1]
-        records.append(rec)
-    ratios = []
-    by = {(r['code'], r['n_particles'], r['threads']): r for r in records}
-    for (code, n, t), r in by.items():
-        if code != 'liqdem' or not r.get('particle_steps_per_s'):
-            continue
-        row = dict(n_particles=n, threads=t)
-        for peer in ('liggghts', 'yade'):
-            p = by.get((peer, n, t))
-            if p and p.get('particle_steps_per_s'):
-                row['liqdem_over_%s' % peer] = r['particle_steps_per_s'] / p['particle_steps_per_s']
-                # same dt by construction; kept explicit for time-to-solution comparisons
-                row['liqdem_over_%s_time_to_solution' % peer] = (r['particle_steps_per_s'] * r['dt']) / (
-                    p['particle_steps_per_s'] * p['dt'])
-        w = by.get(('liqdem-walls', n, t))
-        if w and w.get('particle_steps_per_s'):
-            row['walls_cost'] = r['particle_steps_per_s'] / w['particle_steps_per_s'] - 1.0
-        if len(row) > 2:
-            ratios.append(row)
-    return records, ratios
-
-
-def fmt(v, spec):
-    return '-' if v is None else spec % v
-
-
-def markdown(records, ratios, machine, settings, notes):
-    L = ['# liqdem benchmark results', '',
-         '%s, %s (%s cores, %s GiB), %s' % (machine['date_utc'], machine.get('cpu_model', '?'), machine['nproc'],
-                                            machine.get('mem_total_gb', '?'), machine['platform']),
-         '', 'Workload: dense periodic Hertz-Mindlin packing at ~100 kPa, G = 1 GPa, nu = 0.2, mu = 0.32, '
-         'rho = 2650 kg/m3, axial compression along z at %g/s (x, y fixed), %d untimed warm-up steps then %d timed '
-         'steps, %d repeat(s); only the stepping is timed. Ours: rolling resistance on, local damping %.1f. '
-         'YADE: local damping %.1f. LIGGGHTS: viscous damping (restitution %.1f).' % (
-             settings['strain_rate'], settings['warmup'], settings['steps'], settings['repeats'],
-             peers.LOCAL_DAMPING, peers.LOCAL_DAMPING, peers.RESTITUTION), '',
-         '| code | N | threads | dt [s] | wall [s] (median) | s/step | particle-steps/s (median) | '
-         'particle-steps/s (best) | Z | p_end [kPa] | rebuilds | peak RSS [MB] | clean/all runs |',
-         '|---|---|---|---|---|---|---|---|---|---|---|---|---|']
-    for r in records:
-        mark = '' if r['clean_runs'] or not r['all_runs'] else ' *'
-        L.append('| %s | %d | %d | %s | %s | %s | %s | %s | %s | %s | %s | %s | %d/%d%s |' % (
-            r['code'], r['n_particles'], r['threads'], fmt(r.get('dt'), '%.3e'), fmt(r.get('wall_s'), '%.3f'),
-            fmt(r.get('s_per_step'), '%.3e'), fmt(r.get('particle_steps_per_s'), '%.3e'),
-            fmt(r.get('particle_steps_per_s_best'), '%.3e'), fmt(r.get('contacts_per_particle'), '%.3f'),
-            fmt(r['p_end_pa'] / 1e3 if r.get('p_end_pa') is not None else None, '%.1f'),
-            fmt(r.get('neighbour_rebuilds'), '%g'), fmt(r.get('peak_rss_mb'), '%.0f'),
-            r['clean_runs'], r['all_runs'], mark))
-    if ratios:
-        L += ['', 'Ratios of particle-steps/s, ours / peer (> 1: ours faster; same dt, so also time to solution):', '',
-              '| N | threads | liqdem / LIGGGHTS | liqdem / YADE | walls cost (ours) |', '|---|---|---|---|---|']
-        for q in ratios:
-            L.append('| %d | %d | %s | %s | %s |' % (
-                q['n_particles'], q['threads'], fmt(q.get('liqdem_over_liggghts'), '%.2f'),
-                fmt(q.get('liqdem_over_yade'), '%.2f'),
-                fmt(100 * q['walls_cost'] if q.get('walls_cost') is not None else None, '%+.0f %%')))
-        L += ['', 'walls cost = time per particle-step of the walled workload (liqdem-walls: the same spheres '
-              'between six rigid walls, the box one largest radius wider on each side) over the periodic one, '
-              'minus 1.']
-    L += ['', 'clean = other processes used < %.2f cores on average during the run (from /proc/stat minus the run\'s '
-          'own CPU time); statistics over clean runs, "*" = none clean, statistics over all runs. Z = contacts per '
-          'particle 2Nc/N (rattlers included) at the end; rebuilds = neighbour-list rebuilds (YADE: collider runs) '
-          'during the timed steps; peak RSS from /usr/bin/time -v (mpirun: one rank).' % settings['clean_threshold']]
-    if notes:
-        L += [''] + ['* ' + s for s in notes]
-    return '\n'.join(L) + '\n'
 
 
 # ---------------------------------------------------------------------------

@@ -1,4 +1,4 @@
-# The YADE side of the sliding-fraction check (issue 32 item 6), run by liqdem.studies.sliding_check as
+# The YADE side of the sliding-fraction check (the micromechanics chapter), run by liqdem.studies.sliding_check as
 #     yade -n -x -j1 bench/sliding_yade.py PACK OUT.npz MU DAMPING DT ERATE RELAX_STEPS REC1,REC2,... [DRAINED] [ROLLING]
 # PACK: a packing text file of bench/packings ('# cell Lx Ly Lz' then 'x y z r' per sphere, SI; .gz allowed).
 # The case: Hertz-Mindlin (Ip2_FrictMat_FrictMat_MindlinPhys, no viscous damping, no rolling or twisting

@@ -91,7 +91,10 @@ must leave the list (so the list cannot go stale)."""
 
 
 def test_no_module_is_over_the_limit_without_a_reason():
-    lines = {str(p.relative_to(PKG)): len(p.read_text().splitlines()) for p in PKG.rglob("*.py")}
+    """The package's modules, the benchmark's scripts and the schema renderer alike."""
+    root = PKG.parents[1]
+    files = [*PKG.rglob("*.py"), *(root / "bench").glob("*.py"), *(root / "data_schema").glob("*.py")]
+    lines = {str(p.relative_to(root)): len(p.read_text().splitlines()) for p in files}
     over = {m for m, n in lines.items() if n > MODULE_LINES}
     assert over - set(OVER_THE_LIMIT) == set(), {m: lines[m] for m in over - set(OVER_THE_LIMIT)}
     assert set(OVER_THE_LIMIT) - over == set(), "under the limit now: take them off OVER_THE_LIMIT"
@@ -102,7 +105,9 @@ def test_no_code_names_an_issue_number():
     test names one ("issue 32", "#35")."""
     import re
     root = PKG.parents[1]
-    hits = [f"{p.relative_to(root)}:{i}" for p in [*PKG.rglob("*.py"), *(root / "tests").rglob("*.py")]
+    code = [*PKG.rglob("*.py"), *(root / "tests").rglob("*.py"), *(root / "bench").glob("*.py"),
+            *(root / "data_schema").glob("*.py")]
+    hits = [f"{p.relative_to(root)}:{i}" for p in code
             if p.name != "test_layout.py"          # this test names the pattern
             for i, line in enumerate(p.read_text(encoding="utf-8").splitlines(), 1)
             if re.search(r"\bissues?\s*#?\d+|\(#\d+\)", line, re.I)]
