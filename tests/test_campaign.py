@@ -389,3 +389,21 @@ def test_a_campaign_from_a_checkout_with_uncommitted_changes_is_refused_unless_a
     kept = tmp_path / "out" / f"source-{sha}.diff"
     assert kept.read_text() == "diff --git a/x b/x\n+changed\n"
     assert xr.load_dataset(r["dataset"]).attrs["git_diff_sha256"] == sha
+
+
+def test_combine_says_which_finished_cases_have_no_sample(tmp_path):
+    """A finished case whose sample file is gone is combined with its test's results, its sample measures
+    NaN, and a warning names it (the interior void ratios are read from the samples)."""
+    from liqdem.campaign.combine import CombineWarning
+    spec = tmp_path / "c.yaml"
+    spec.write_text("name: a\nout: out\ngrid:\n  test: [UC1]\n  seed: [1, 2]\n  scale: [ci]\n"
+                    "overrides:\n  n_particles: 200\n  axial_strain_max: 0.004\n")
+    assert run_campaign(spec, workers=1, quiet=True)["run"] == 2
+    (gone,) = [p for p in (tmp_path / "out" / "samples").glob("*seed1*.sample.nc")]
+    gone.unlink()
+    with pytest.warns(CombineWarning, match=r"1 finished case\(s\) have no readable sample file.*seed=1"):
+        r = run_campaign(spec, workers=1, quiet=True, combine_only=True)
+    ds = xr.load_dataset(r["dataset"]).squeeze()
+    assert list(ds["status"].values) == [0, 0] and np.isfinite(ds["q_peak"].values).all()
+    e = ds["void_ratio_interior_2d50"].values
+    assert np.isnan(e[0]) and np.isfinite(e[1])

@@ -116,7 +116,7 @@ def combine(spec: CampaignSpec, failed=frozenset(), missing=frozenset()):
     prep_only = bool(spec.overrides.get("prepare_only"))
     end = np.full(shape, "", dtype=object)
     response = np.full(shape, -1, dtype=np.int8)
-    foreign = []
+    foreign, no_sample = [], []         # case files of another configuration; finished cases without a sample
     commits = set()                     # of the case files combined
     for pt in spec.cases():
         key = spec.key(pt)
@@ -154,6 +154,8 @@ def combine(spec: CampaignSpec, failed=frozenset(), missing=frozenset()):
             if key in failed:
                 end[idx] = failure_reason(failed, key)
             continue
+        if sm is None:
+            no_sample.append(key)
         s = summary(ds)
         s.setdefault("initial_liquefaction_cycle", int(ds.attrs.get("initial_liquefaction_cycle", -1)))
         for v in SUMMARY_VARS:
@@ -186,9 +188,16 @@ def combine(spec: CampaignSpec, failed=frozenset(), missing=frozenset()):
                       "note": "combined campaign file (schema kind campaign)", **provenance()})
     if commits:
         out.attrs["source_commits"] = ", ".join(sorted(commits))
+    import warnings
+    if no_sample:
+        warnings.warn(f"campaign {spec.name}: {len(no_sample)} finished case(s) have no readable sample file in "
+                      f"{spec.samples_dir}, so their sample measures (the interior void ratios, the shell profile, the "
+                      f"preparation's steps and cost) are NaN: keep the samples folder with the cases (a rerun does "
+                      f"not prepare the sample of a finished case again; delete the case's folder under cases/ to "
+                      f"run it anew): {', '.join(sorted(no_sample)[:5])}"
+                      f"{' ...' if len(no_sample) > 5 else ''}", CombineWarning, stacklevel=2)
     if foreign:
         out.attrs["cases_of_another_configuration"] = json.dumps(sorted(foreign))
-        import warnings
         warnings.warn(f"campaign {spec.name}: {len(foreign)} case file(s) were made with another configuration than "
                       f"the spec's and are left out (marked missing; rerun the campaign to redo them): "
                       f"{', '.join(sorted(foreign)[:5])}{' ...' if len(foreign) > 5 else ''}", CombineWarning,
@@ -205,7 +214,8 @@ def failure_reason(failed, key: str) -> str:
 
 
 class CombineWarning(UserWarning):
-    """A campaign's case file left out of the combined file: it holds another configuration than the spec's."""
+    """A campaign's case left out of the combined file (its file holds another configuration than the
+    spec's), or combined without the measures of its sample (no readable sample file)."""
 
 
 def same_config(ds: xr.Dataset, kw) -> bool:
