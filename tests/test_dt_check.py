@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from liqdem.studies import dt_check
+from liqdem.studies import dt_check, step_checks
 from liqdem.claims.responses import RESPONSES
 
 WORDS = {case: case + " {failed}" for case in ("reference", "one-failed", "failed", "same", "differs", "incomplete")}
@@ -205,3 +205,27 @@ def test_the_paper_size_check_reads_one_file_with_both_tests_and_counts_its_case
     assert [r[0] for r in t["rows"]] == ["0.05", "0.1", "0.2"]
     none = step_checks.timed_paper(None, WORDS)
     assert none["rows"] is None and (none["done"], none["cases"]) == (0, 0)
+
+
+def test_the_paper_size_seed_table_gives_each_finished_case_and_dashes_the_rest():
+    dims = ("test", "seed", "scale", "dt_fraction")
+    shape = (2, 2, 1, 2)                                  # UC3 and UC1-cyclic, seeds 1-2, factors 0.1 and 0.2
+    st = np.full(shape, 2, np.int8)
+    st[0, 0, 0, 0] = st[1, 0, 0, 0] = st[0, 1, 0, 1] = 0  # done: both tests of seed 1 at 0.1, UC3 of seed 2 at 0.2
+    e = np.full(shape, 0.79)
+    e[1] = 0.744
+    ds = xr.Dataset({"status": (dims, st), "void_ratio_before_shear": (dims, e),
+                     "void_ratio_interior_2d50": (dims, e - 0.045), "p_min": (dims, np.full(shape, 33.1e3)),
+                     "response": (dims, np.full(shape, RESPONSES.index("qss_then_dilation"), np.int8)),
+                     "initial_liquefaction_cycle": (dims, np.where(np.arange(2)[None, :, None, None] == 0, 16.0, -1.0)
+                                                    * np.ones(shape))},
+                    coords={"test": ["UC3", "UC1-cyclic"], "seed": [1, 2], "scale": ["paper"], "dt_fraction": [0.1, 0.2]})
+    t = step_checks.paper_seeds(ds)
+    assert t["header"] == step_checks.PAPER_SEEDS_HEADER
+    assert t["rows"] == [["0.1", "1", "0.7900", "0.7450", "Q", "0.331", "0.7440", "0.6990", "16"],
+                         ["0.2", "2", "0.7900", "0.7450", "Q", "0.331", "–", "–", "–"]]
+    ds["status"][1, 1, 0, 1] = 0                          # seed 2's cyclic test done without liquefying
+    assert step_checks.paper_seeds(ds)["rows"][1][-3:] == ["0.7440", "0.6990", "none"]
+    ds.attrs["campaign_spec"] = '{"overrides": {"p0_kpa": 200}}'
+    assert step_checks.paper_seeds(ds)["rows"][0][5] == "0.166"       # p'min over the campaign's own p'0
+    assert step_checks.paper_seeds(None)["rows"] is None

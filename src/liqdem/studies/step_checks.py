@@ -14,7 +14,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ..claims.responses import LETTER
+from ..claims.responses import LETTER, response_names
+from ..paper import TABLE1
 from . import dt_check
 from .sources import beyond_dir, load_beyond
 from .tables import Plain, seed_span
@@ -145,3 +146,50 @@ def outside_scatter(rows, reference: float) -> list[dict]:
                 out.append({"dt_fraction": c["dt_fraction"], "observable": k, "shift": float(m["shift"]),
                             "sd": float(m["ref_sd"])})
     return out
+
+
+PAPER_SEEDS_HEADER = ["dt fraction", "seed", "UC3 e", "UC3 exact interior e", "UC3 response", "UC3 p′min/p′0",
+                      "UC1-cyclic e", "UC1-cyclic exact interior e", "N_L"]
+
+
+def paper_seeds(ds) -> dict:
+    """Each seed of the paper-size step check (``dt_timed_paper.nc``; None when missing) at each factor with a
+    finished case: ``rows`` under :data:`PAPER_SEEDS_HEADER` (the global e before shear, the exact-volume
+    interior e inset 2 d50 from the walls, UC3's response letter and smallest p′ over its p′0, UC1-cyclic's
+    initial-liquefaction cycle, "none" within the cycles run; "–" where that test is not done) and
+    ``header``; rows None without the file."""
+    if ds is None:
+        return {"rows": None, "header": PAPER_SEEDS_HEADER}
+    ds = ds.sel(scale=ds["scale"].values[0]) if "scale" in ds.dims else ds
+    p0 = json.loads(ds.attrs.get("campaign_spec", "{}")).get("overrides", {}).get("p0_kpa")
+    p0 = TABLE1.p0 if p0 is None else 1e3 * float(p0)
+    tests = [str(t) for t in ds["test"].values]
+
+    def cells(r, test, names):
+        if test not in tests or r["status"].values[tests.index(test)] != 0:
+            return ["–"] * len(names)
+        i = tests.index(test)
+        return [fmt(r[v].values[i]) for v, fmt in names]
+
+    def e(x):
+        return f"{x:.4f}"
+
+    def letter(code):
+        return LETTER.get(response_names([code])[0], "?")
+
+    def ratio(p):
+        return f"{p / p0:.3f}"
+
+    def cycle(n):
+        return f"{int(n)}" if n > 0 else "none"
+
+    uc3 = [("void_ratio_before_shear", e), ("void_ratio_interior_2d50", e), ("response", letter), ("p_min", ratio)]
+    cyc = [("void_ratio_before_shear", e), ("void_ratio_interior_2d50", e), ("initial_liquefaction_cycle", cycle)]
+    rows = []
+    for f in sorted(float(x) for x in ds["dt_fraction"].values):
+        for s in (int(x) for x in ds["seed"].values):
+            r = ds.sel(dt_fraction=f, seed=s)
+            row = cells(r, "UC3", uc3) + cells(r, "UC1-cyclic", cyc)
+            if any(c != "–" for c in row):
+                rows.append([f"{f:g}", str(s), *row])
+    return {"rows": rows, "header": PAPER_SEEDS_HEADER}
