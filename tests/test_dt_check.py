@@ -197,7 +197,7 @@ def test_the_paper_size_check_reads_one_file_with_both_tests_and_counts_its_case
     cyc = _one_test("UC1-cyclic", [1, 2, 3], [0.05, 0.1, 0.2],
                     [[np.nan, np.nan, 0.744], [np.nan, np.nan, 0.744], [np.nan, np.nan, 0.743]],
                     "void_ratio_before_shear")
-    both = xr.merge([uc3, cyc], join="outer")
+    both = xr.merge([uc3, cyc], join="outer", compat="no_conflicts")
     t = step_checks.timed_paper(both, WORDS)
     assert (t["done"], t["cases"]) == (7, 18)                    # UC3 1 + 3, UC1-cyclic 3 of 9 + 9
     assert t["values"]["timed_paper_uc3_0.1"].text == "1 of 3" and t["values"]["timed_paper_cyclic_0.2"].text == "3 of 3"
