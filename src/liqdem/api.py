@@ -252,7 +252,7 @@ def run_case(c: Case, out_dir, *, resume=False, restart=False, restart_on_mismat
     ``resume`` continues a checkpoint of this very run (else :class:`RunRefused`, or, with
     ``restart_on_mismatch``, a fresh start); ``restart`` discards any checkpoint first.  Checkpoints are
     written every ``checkpoint_every_s`` wall-clock seconds (0: at every decision, None: never), further
-    apart when writing them would take more than 5 % of the run (:class:`.undrained.Checkpointer`).  A sample whose
+    apart (up to 10 min) when writing them would take more than 5 % of the run (:class:`.undrained.Checkpointer`).  A sample whose
     preparation did not converge is refused unless ``allow_unconverged``.  Temporary files that killed
     processes left in ``out_dir`` are removed.  Optional progress callbacks (the CLI's bars):
     ``progress_prepare(stage, steps, measurements)`` with a :class:`liqdem.measure.Measurements`, and

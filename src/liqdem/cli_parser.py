@@ -168,7 +168,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="run the test even on a sample whose preparation did not converge")
     p.add_argument("--checkpoint-every", type=float, default=120.0, metavar="SECONDS",
                    help="wall-clock seconds between checkpoints (default: %(default)g; 0: at every decision); "
-                        "a longer gap is kept when needed so that writing them takes at most 5 %% of the run")
+                        "a longer gap, up to 10 min, is kept when needed so that writing them takes at most 5 %% of the run")
     _common(p)
     p = sub.add_parser("info", help="summarise a liqdem NetCDF file")
     p.add_argument("file", type=Path)

@@ -3,7 +3,7 @@
 import pytest
 
 from liqdem.protocols import undrained
-from liqdem.protocols.undrained import MAX_CHECKPOINT_SHARE, Checkpointer
+from liqdem.protocols.undrained import MAX_CHECKPOINT_GAP_S, MAX_CHECKPOINT_SHARE, Checkpointer
 
 
 class Clock:
@@ -46,6 +46,15 @@ def test_slow_writes_are_spaced_to_the_largest_share():
     assert writing / wall > MAX_CHECKPOINT_SHARE / 2                  # and not far fewer than it allows
 
 
+def test_one_very_slow_write_stretches_the_gap_no_further_than_the_ceiling():
+    # a 100 s write would ask for 1 900 s after it; the gap stops at the ceiling (start to start: write + gap)
+    starts, _, _ = _run(every_s=120.0, write_s=100.0, wall_s=4000.0)
+    gaps = [b - a for a, b in zip(starts, starts[1:])]
+    assert gaps and all(MAX_CHECKPOINT_GAP_S + 100.0 <= g <= MAX_CHECKPOINT_GAP_S + 102.0 for g in gaps), gaps
+    starts, _, _ = _run(every_s=2 * MAX_CHECKPOINT_GAP_S, write_s=100.0, wall_s=8000.0)
+    assert all(b - a >= 2 * MAX_CHECKPOINT_GAP_S for a, b in zip(starts, starts[1:]))   # a longer asked gap stays
+
+
 def test_zero_interval_writes_at_every_decision_however_slow():
     starts, _, _ = _run(every_s=0.0, write_s=30.0, wall_s=300.0)
     assert [b - a for a, b in zip(starts, starts[1:])] == [31.0] * (len(starts) - 1) and len(starts) > 5
@@ -73,4 +82,5 @@ def test_none_never_writes_and_force_always_does(monkeypatch):
 def test_the_help_states_the_share():
     from liqdem.cli_parser import build_parser
     run = build_parser()._subparsers._group_actions[0].choices["run"].format_help()
-    assert f"{MAX_CHECKPOINT_SHARE * 100:g} % of the run" in " ".join(run.split())
+    text = " ".join(run.split())
+    assert f"{MAX_CHECKPOINT_SHARE * 100:g} % of the run" in text and f"up to {MAX_CHECKPOINT_GAP_S / 60:g} min" in text

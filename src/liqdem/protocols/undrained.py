@@ -200,14 +200,18 @@ def _advance_to_check(sim, check_every, stop=None) -> bool:
 
 MAX_CHECKPOINT_SHARE = 0.05
 """The largest share of a run's wall-clock time spent writing checkpoints when ``every_s`` > 0."""
+MAX_CHECKPOINT_GAP_S = 600.0
+"""The longest wall-clock gap that :data:`MAX_CHECKPOINT_SHARE` may stretch the interval to (s), so that one
+write slowed by a busy disk or CPU cannot put the next checkpoint, and the work a kill loses, far off."""
 
 
 class Checkpointer:
     """When to write a checkpoint: ``every_s`` wall-clock seconds after the last one (0: at every
     decision; None: never), and never sooner than a gap that keeps the writes at
     :data:`MAX_CHECKPOINT_SHARE` of the wall time (a checkpoint holds the whole history so far, so a long
-    cyclic test at the paper's size writes tens of MB each time).  When checkpoints are written never
-    changes what the run computes: decisions fall on absolute step multiples."""
+    cyclic test at the paper's size writes tens of MB each time), that gap at most
+    :data:`MAX_CHECKPOINT_GAP_S` (or ``every_s`` if longer).  When checkpoints are written never changes
+    what the run computes: decisions fall on absolute step multiples."""
 
     def __init__(self, out, every_s, seed, clock=time.monotonic):
         self.out, self.every_s, self.seed, self.clock = out, every_s, seed, clock
@@ -225,7 +229,8 @@ class Checkpointer:
         self.last = self.clock()
         write_s = self.last - started
         if self.every_s > 0:
-            self.gap = max(self.every_s, write_s * (1.0 - MAX_CHECKPOINT_SHARE) / MAX_CHECKPOINT_SHARE)
+            share = write_s * (1.0 - MAX_CHECKPOINT_SHARE) / MAX_CHECKPOINT_SHARE
+            self.gap = max(self.every_s, min(share, MAX_CHECKPOINT_GAP_S))
 
     def maybe(self, sim, rec, state, force=False):
         raise_if_interrupted()        # a Ctrl-C held by the command ends the run here, between writes
