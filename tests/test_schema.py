@@ -129,7 +129,7 @@ def ready(ds: xr.Dataset, kind: str) -> xr.Dataset:
 
 def test_schema_loads_and_is_consistent():
     sch = load_schema()
-    assert SCHEMA_VERSION == sch["schema_version"] == "1.4.0"
+    assert SCHEMA_VERSION == sch["schema_version"] == "1.5.0"
     assert set(sch["kinds"]) == {"history", "sample", "checkpoint", "campaign", "ensemble", "derived"}
     allowed_units = {"m", "s", "Pa", "N", "N m", "kg", "kg m2", "m s-1", "rad s-1", "s-1", "1",
                      "J"}

@@ -257,8 +257,10 @@ def _cmd_campaign(args):
     if isinstance(args.workers, bool) or not 1 <= args.workers <= 1024:
         raise ParameterError(f"--workers = {args.workers} must be an integer in [1, 1024]")
     r = run_campaign(args.spec, scheduler=args.scheduler, workers=args.workers, quiet=args.quiet,
-                     combine_only=args.combine_only, only=args.only, allow_dirty=args.allow_dirty)
-    print(f"campaign: {r['total']} cases, {r['run']} run, {r['skipped']} skipped (done before), "
+                     combine_only=args.combine_only, only=args.only, allow_dirty=args.allow_dirty,
+                     carry_from=args.carry_from)
+    print(f"campaign: {r['total']} cases, {r['run']} run, {r['skipped']} skipped (done before"
+          + (f"; {r['carried']} of them carried from {args.carry_from}" if r.get("carried") else "") + "), "
           f"{r['failed']} failed" + (f", {r['failed_before']} failed before" if r.get("failed_before") else "")
           + (f", {r['missing']} not run yet" if r["missing"] else "") + f" -> {r['dataset']}")
     for f in r["failures"]:

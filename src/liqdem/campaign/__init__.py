@@ -8,7 +8,9 @@ their own, in ``OUT/samples/`` or in the folder named by an optional top-level `
 (relative to the SPEC file; two campaigns that name the same folder share their samples).  Each case
 then runs ``api.run_case`` on its sample in its own directory ``OUT/cases/<key>/`` (``<test>.nc``).
 A case whose ``<test>.nc`` validates against the schema (and was made with the same configuration) is
-skipped, and a case killed part way continues from its checkpoint, so a campaign is resumable.  A failing case (or a failing preparation, which fails the cases
+skipped, and a case killed part way continues from its checkpoint, so a campaign is resumable; on a
+machine without the case folders, the cases done in an earlier combined file are carried over
+(``--carry-from``, :mod:`liqdem.campaign.carry`).  A failing case (or a failing preparation, which fails the cases
 that need it) is reported with its error; the others go on; failures are listed in
 ``OUT/failures.json``.
 

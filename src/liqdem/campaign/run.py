@@ -4,7 +4,8 @@ Samples are prepared once per distinct preparation as tasks of their own; each c
 ``api.run_case`` on its sample in ``OUT/cases/<key>/``, or, in a prepare-only campaign, the case is its
 sample.  A finished case is skipped on a rerun, a case killed part way continues from its checkpoint,
 and failures are listed in ``OUT/failures.json``; the summaries are combined at the end
-(:mod:`liqdem.campaign.combine`).
+(:mod:`liqdem.campaign.combine`), with the cases carried over from an earlier combined file where asked
+(:mod:`liqdem.campaign.carry`).
 """
 
 from __future__ import annotations
@@ -17,6 +18,7 @@ from contextlib import contextmanager
 from pathlib import Path
 
 from ..params import ParameterError
+from .carry import carried_cells, carry_into, load_carry
 from .combine import combine, same_config, write_nc
 from .spec import CampaignSpec, as_case, load_spec, parse_selection, sample_file_of, selected
 
@@ -184,7 +186,8 @@ def source_check(out: Path, allow_dirty: bool) -> str | None:
 
 
 def run_campaign(spec: CampaignSpec | str | os.PathLike, *, scheduler: str | None = None, workers: int = 2,
-                 quiet: bool = False, combine_only: bool = False, only=None, allow_dirty: bool = False) -> dict:
+                 quiet: bool = False, combine_only: bool = False, only=None, allow_dirty: bool = False,
+                 carry_from=None) -> dict:
     """Run (or resume) a campaign and write the combined Dataset.
 
     ``combine_only``: run nothing, only combine the cases finished so far (those listed in failures.json
@@ -195,7 +198,12 @@ def run_campaign(spec: CampaignSpec | str | os.PathLike, *, scheduler: str | Non
     ``only``: run only the grid points in this selection (``["test=UC3", "seed=1,2"]`` or
     {name: values}, see :func:`parse_selection`); the others are kept as they are (finished ones in the
     combined file, failures of an earlier run in failures.json) or count as missing.
-    Returns ``{"total", "run", "skipped", "failed", "missing", "failures": [{key, error, ...}], "dataset": path}``.
+    ``carry_from``: a combined file of this campaign (e.g. the committed ``book/data/beyond/<name>.nc``):
+    each grid point done there and not in a case folder here counts as done and is copied into the new
+    combined file as it is (:mod:`liqdem.campaign.carry`), so a campaign resumes on a machine that has none of
+    its case folders.
+    Returns ``{"total", "run", "skipped", "failed", "missing", "failures": [{key, error, ...}], "dataset": path,
+    "carried"}`` (``skipped`` counts the carried cases too).
     """
     from ..preflight import check_output_dir, check_scheduler
     spec = spec if isinstance(spec, CampaignSpec) else load_spec(spec)
@@ -209,13 +217,14 @@ def run_campaign(spec: CampaignSpec | str | os.PathLike, *, scheduler: str | Non
     check_output_dir(spec.samples_dir, "campaign spec: samples")
     if scheduler:
         check_scheduler(scheduler)
+    carry = load_carry(carry_from, spec) if carry_from is not None else None
     out = Path(spec.out)
     (out / "cases").mkdir(parents=True, exist_ok=True)
     from ..api import output_lock
     with output_lock(out / CAMPAIGN_LOCK):      # a second campaign on this folder is refused at once
         source_check(out, allow_dirty)
         return _run_locked(spec, out, scheduler=scheduler, workers=workers, quiet=quiet,
-                           combine_only=combine_only, only=only)
+                           combine_only=combine_only, only=only, carry=carry)
 
 
 CAMPAIGN_LOCK = "campaign"
@@ -224,11 +233,11 @@ output folder while it runs or combines: two campaigns on one folder, of one spe
 their cases and overwrite each other's failure lists."""
 
 
-def _run_locked(spec: CampaignSpec, out: Path, *, scheduler, workers, quiet, combine_only, only) -> dict:
+def _run_locked(spec: CampaignSpec, out: Path, *, scheduler, workers, quiet, combine_only, only, carry) -> dict:
     selection = only if isinstance(only, dict) else parse_selection(spec, only)
     points = {spec.key(pt): pt for pt in spec.cases()}
     prep_only = bool(spec.overrides.get("prepare_only"))
-    todo, skipped, left_out = {}, 0, set()
+    todo, skipped, left_out, carried = {}, 0, set(), set()
     cases, bad = {}, {}
     for key, pt in points.items():
         try:
@@ -240,6 +249,9 @@ def _run_locked(spec: CampaignSpec, out: Path, *, scheduler, workers, quiet, com
                                   else is_done(out / "cases" / key, c))
         if done:
             skipped += 1
+        elif carried_cells(carry, [key]):
+            skipped += 1
+            carried.add(key)
         elif selected(pt, selection):
             todo[key] = c
         else:
@@ -249,9 +261,11 @@ def _run_locked(spec: CampaignSpec, out: Path, *, scheduler, workers, quiet, com
     if combine_only:     # the cases that failed in an earlier run stay failed, the others not done are missing
         ds_path = out / f"{spec.name}.nc"
         before = {f["key"]: f.get("error", "") for f in _earlier_failures(out, set(todo) | left_out)}
-        combine(spec, failed=before, missing=(set(todo) | left_out) - set(before)).pipe(write_nc, ds_path)
+        _combined(spec, carry, carried, failed=before,
+                  missing=(set(todo) | left_out | carried) - set(before)).pipe(write_nc, ds_path)
         return {"total": len(points), "run": 0, "skipped": skipped, "failed": 0, "failed_before": len(before),
-                "missing": len(todo) + len(left_out) - len(before), "failures": [], "dataset": ds_path}
+                "missing": len(todo) + len(left_out) - len(before), "failures": [], "dataset": ds_path,
+                "carried": len(carried)}
     # one preparation task per distinct sample; a case that cannot even be configured fails here
     from ..api import shared_sample_path
     sample_of_key = {key: str(shared_sample_path(c, spec.samples_dir)) for key, c in todo.items() if c is not None}
@@ -306,9 +320,16 @@ def _run_locked(spec: CampaignSpec, out: Path, *, scheduler, workers, quiet, com
     _write_json(out / "failures.json", sorted(failures + kept, key=lambda f: f["key"]))
     ds_path = out / f"{spec.name}.nc"
     failed = {f["key"]: f.get("error", "") for f in failures + kept}
-    combine(spec, failed=failed, missing=left_out - set(failed)).pipe(write_nc, ds_path)
+    _combined(spec, carry, carried, failed=failed, missing=(left_out | carried) - set(failed)).pipe(write_nc, ds_path)
     return {"total": len(points), "run": ran, "skipped": skipped, "failed": len(failures),
-            "missing": len(left_out - set(failed)), "failures": failures, "dataset": ds_path}
+            "missing": len(left_out - set(failed)), "failures": failures, "dataset": ds_path,
+            "carried": len(carried)}
+
+
+def _combined(spec, carry, carried, *, failed, missing):
+    """The combined Dataset, with the ``carried`` grid points' cells copied from ``carry``."""
+    ds = combine(spec, failed=failed, missing=missing)
+    return carry_into(ds, spec, carry, carried) if carry is not None else ds
 
 
 def _earlier_failures(out: Path, keys: set) -> list[dict]:
