@@ -258,7 +258,7 @@ def _cmd_campaign(args):
         raise ParameterError(f"--workers = {args.workers} must be an integer in [1, 1024]")
     r = run_campaign(args.spec, scheduler=args.scheduler, workers=args.workers, quiet=args.quiet,
                      combine_only=args.combine_only, only=args.only, allow_dirty=args.allow_dirty,
-                     carry_from=args.carry_from)
+                     carry_from=args.carry_from, threads=args.threads)
     print(f"campaign: {r['total']} cases, {r['run']} run, {r['skipped']} skipped (done before"
           + (f"; {r['carried']} of them carried from {args.carry_from}" if r.get("carried") else "") + "), "
           f"{r['failed']} failed" + (f", {r['failed_before']} failed before" if r.get("failed_before") else "")

@@ -185,6 +185,10 @@ def build_parser() -> argparse.ArgumentParser:
                    help="address of a running dask scheduler, e.g. tcp://host:8786 (default: a LocalCluster here)")
     p.add_argument("--workers", type=int, default=2, metavar="N",
                    help="worker processes of the LocalCluster, one thread each (default: 2)")
+    p.add_argument("--threads", type=int, default=1, metavar="N",
+                   help="numba threads of each case (default: 1; the results do not depend on it): with few long "
+                        "cases, e.g. one paper-size cyclic test, --workers 1 --threads 2 uses both cores of a "
+                        "2-core machine; keep workers x threads at most the cores")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.add_argument("--allow-dirty", action="store_true",
                    help="run although liqdem's checkout has uncommitted changes (refused otherwise: the files "

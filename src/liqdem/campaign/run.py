@@ -53,22 +53,24 @@ def is_done(case_dir: Path, kw) -> bool:
     return same_config(ds, kw)
 
 
-def prepare_one(kw, sample_file: str):
+def prepare_one(kw, sample_file: str, threads: int = 1):
     """Worker task: prepare (or reuse) the sample of one case (a case, or the arguments of
-    :func:`liqdem.presets.case`); returns None or the error message."""
+    :func:`liqdem.presets.case`) on ``threads`` numba threads; returns None or the error message."""
     try:
         import numba
         from .. import api
-        numba.set_num_threads(1)
-        api.THREADS = 1
+        numba.set_num_threads(threads)
+        api.THREADS = threads
         api.prepare_case(as_case(kw), sample_file)
         return None
     except Exception as exc:  # noqa: BLE001 - reported with every case that needs the sample
         return f"preparation of {Path(sample_file).name} failed: {type(exc).__name__}: {exc}"
 
 
-def run_one(key: str, kw, case_dir: str, sample_file: str | None = None, sample_error: str | None = None):
-    """Worker task: run one case; returns (key, "done", seconds) or (key, "failed", message).
+def run_one(key: str, kw, case_dir: str, sample_file: str | None = None, sample_error: str | None = None,
+            threads: int = 1):
+    """Worker task: run one case on ``threads`` numba threads (the bits do not depend on their number);
+    returns (key, "done", seconds) or (key, "failed", message).
 
     ``kw`` is the case (or the arguments of :func:`liqdem.presets.case`); ``sample_error`` is the result of
     the :func:`prepare_one` task this case waits for.
@@ -79,8 +81,8 @@ def run_one(key: str, kw, case_dir: str, sample_file: str | None = None, sample_
     try:
         import numba
         from .. import api
-        numba.set_num_threads(1)
-        api.THREADS = 1
+        numba.set_num_threads(threads)
+        api.THREADS = threads
         # a case killed part way (worker lost, campaign interrupted) continues from its checkpoint; one
         # left by another configuration of the spec is discarded
         api.run_case(as_case(kw), case_dir, sample_file=sample_file, resume=True, restart_on_mismatch=True)
@@ -187,7 +189,7 @@ def source_check(out: Path, allow_dirty: bool) -> str | None:
 
 def run_campaign(spec: CampaignSpec | str | os.PathLike, *, scheduler: str | None = None, workers: int = 2,
                  quiet: bool = False, combine_only: bool = False, only=None, allow_dirty: bool = False,
-                 carry_from=None) -> dict:
+                 carry_from=None, threads: int = 1) -> dict:
     """Run (or resume) a campaign and write the combined Dataset.
 
     ``combine_only``: run nothing, only combine the cases finished so far (those listed in failures.json
@@ -202,6 +204,8 @@ def run_campaign(spec: CampaignSpec | str | os.PathLike, *, scheduler: str | Non
     each grid point done there and not in a case folder here counts as done and is copied into the new
     combined file as it is (:mod:`liqdem.campaign.carry`), so a campaign resumes on a machine that has none of
     its case folders.
+    ``threads``: numba threads of each case (default 1; the bits do not depend on it): a few long cases on
+    a many-core machine run sooner with ``workers`` x ``threads`` = the cores than one thread each.
     Returns ``{"total", "run", "skipped", "failed", "missing", "failures": [{key, error, ...}], "dataset": path,
     "carried"}`` (``skipped`` counts the carried cases too).
     """
@@ -213,6 +217,10 @@ def run_campaign(spec: CampaignSpec | str | os.PathLike, *, scheduler: str | Non
               f"({' x '.join(f'{len(v)} {n}' for n, v in spec.grid.items())}) -> {spec.out}", file=sys.stderr)
     if workers < 1:
         raise ParameterError(f"workers = {workers} must be >= 1")
+    import numba
+    if isinstance(threads, bool) or not isinstance(threads, int) or not 1 <= threads <= numba.config.NUMBA_NUM_THREADS:
+        raise ParameterError(f"threads = {threads!r} must be an integer in [1, {numba.config.NUMBA_NUM_THREADS}] "
+                             "(the numba threads of each case; at most NUMBA_NUM_THREADS)")
     check_output_dir(spec.out, "campaign spec: out")
     check_output_dir(spec.samples_dir, "campaign spec: samples")
     if scheduler:
@@ -224,7 +232,7 @@ def run_campaign(spec: CampaignSpec | str | os.PathLike, *, scheduler: str | Non
     with output_lock(out / CAMPAIGN_LOCK):      # a second campaign on this folder is refused at once
         source_check(out, allow_dirty)
         return _run_locked(spec, out, scheduler=scheduler, workers=workers, quiet=quiet,
-                           combine_only=combine_only, only=only, carry=carry)
+                           combine_only=combine_only, only=only, carry=carry, threads=threads)
 
 
 CAMPAIGN_LOCK = "campaign"
@@ -233,7 +241,8 @@ output folder while it runs or combines: two campaigns on one folder, of one spe
 their cases and overwrite each other's failure lists."""
 
 
-def _run_locked(spec: CampaignSpec, out: Path, *, scheduler, workers, quiet, combine_only, only, carry) -> dict:
+def _run_locked(spec: CampaignSpec, out: Path, *, scheduler, workers, quiet, combine_only, only, carry,
+                threads) -> dict:
     selection = only if isinstance(only, dict) else parse_selection(spec, only)
     points = {spec.key(pt): pt for pt in spec.cases()}
     prep_only = bool(spec.overrides.get("prepare_only"))
@@ -287,13 +296,14 @@ def _run_locked(spec: CampaignSpec, out: Path, *, scheduler, workers, quiet, com
             for k, kw in todo.items():
                 sf = sample_of_key[k]
                 if sf not in preps:
-                    preps[sf] = client.submit(prepare_one, kw, sf, key=f"liqdem-sample-{Path(sf).name}", pure=False)
+                    preps[sf] = client.submit(prepare_one, kw, sf, threads, key=f"liqdem-sample-{Path(sf).name}",
+                                              pure=False)
             if prep_only:   # the case is its sample: one task per case, its result that of the preparation
                 futs = [client.submit(_prepared, k, preps[sample_of_key[k]], key=f"liqdem-case-{k}", pure=False)
                         for k in todo]
             else:
                 futs = [client.submit(run_one, k, kw, str(out / "cases" / k), sample_of_key[k],
-                                      preps[sample_of_key[k]], key=f"liqdem-case-{k}", pure=False)
+                                      preps[sample_of_key[k]], threads, key=f"liqdem-case-{k}", pure=False)
                         for k, kw in todo.items()]
             left = len(futs)
 
