@@ -52,8 +52,17 @@ def test_carried_cases_are_not_rerun_and_keep_their_bits(tmp_path, capsys):
     # combining again (seed 3 from its folder now, 1 and 2 carried) gives the same file
     again = run_campaign(spec, workers=1, quiet=True, combine_only=True, carry_from=committed)
     assert (again["run"], again["carried"]) == (0, 2)
+    twice = xr.load_dataset(again["dataset"])
     for v in new.data_vars:
-        assert _same(xr.load_dataset(again["dataset"])[v].values, new[v].values), v
+        assert _same(twice[v].values, new[v].values), v
+    # carried from a file that carried: the record keeps the earlier one inside
+    shutil.copy(again["dataset"], tmp_path / "second.nc")
+    shutil.rmtree(tmp_path / "out")
+    third = run_campaign(spec, workers=1, quiet=True, combine_only=True, carry_from=tmp_path / "second.nc")
+    assert (third["run"], third["carried"]) == (0, 3)
+    rec = json.loads(xr.load_dataset(third["dataset"]).attrs["carried_from"])
+    assert rec["file"] == "second.nc" and len(rec["keys"]) == 3
+    assert rec["its_carried_from"]["file"] == "committed.nc" and len(rec["its_carried_from"]["keys"]) == 2
 
 
 def test_a_carry_file_of_another_campaign_is_refused(tmp_path):

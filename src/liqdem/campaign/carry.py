@@ -5,7 +5,8 @@ combined file (e.g. ``book/data/beyond/<name>.nc``).  ``liqdem campaign SPEC --c
 file: each grid point done there (status 0) and with no finished case folder here counts as done, is not run
 again, and its cells (every variable of the combined file along the grid) are copied into the new combined
 file as they are, bit for bit.  The new file names what it carried in its ``carried_from`` attribute (the
-file's commit, creation time and the keys) and the carried cases' commits in ``source_commits``.
+file's commit, creation time and the keys, and that file's own ``carried_from`` where it had one) and the
+carried cases' commits in ``source_commits``.
 
 Public: :func:`load_carry`, :func:`carried_cells`, :func:`carry_into`, :class:`Carry`.
 """
@@ -103,8 +104,11 @@ def carry_into(out: xr.Dataset, spec: CampaignSpec, carry: Carry, keys) -> xr.Da
     commits |= {c.strip() for c in src.attrs.get("source_commits", "").split(",") if c.strip()}
     if commits:
         out.attrs["source_commits"] = ", ".join(sorted(commits))
-    out.attrs["carried_from"] = json.dumps({"file": carry.path.name, "git_commit": src.attrs.get("git_commit"),
-                                            "created": src.attrs.get("created"), "keys": sorted(keys)})
+    record = {"file": carry.path.name, "git_commit": src.attrs.get("git_commit"),
+              "created": src.attrs.get("created"), "keys": sorted(keys)}
+    if src.attrs.get("carried_from"):            # that file carried cases too: keep its record inside
+        record["its_carried_from"] = json.loads(src.attrs["carried_from"])
+    out.attrs["carried_from"] = json.dumps(record)
     return out
 
 
