@@ -15,6 +15,7 @@ BENCH_ARGS  ?=
 WORKERS     ?= 2
 TEST_WORKERS ?= 2
 CAMPAIGN_ARGS ?=
+CARRY       ?=
 
 # ---- fixed paths ---------------------------------------------------------------
 VENV      := .venv
@@ -49,10 +50,11 @@ help:
 	@echo "  make chapter NAME=undrained"
 	@echo "                   build one chapter alone from data/SCALE (book/_build/_page/NAME/html/NAME.html)"
 	@echo "  make lab         open the chapters in JupyterLab as notebooks (jupytext), to rerun and change cells"
-	@echo "  make beyond      run the campaigns of book/campaigns/ (seeds, CSR curve, size check; hours on"
-	@echo "                   2 cores) and the paper-scale data (data/beyond/paper), all at the committed"
+	@echo "  make beyond      run the campaigns of book/campaigns/ (seeds, CSR curve, size, step and rolling"
+	@echo "                   checks) and the paper-scale data (data/beyond/paper), all at the committed"
 	@echo "                   files' time step (the default Integration.dt_fraction), then rewrite"
-	@echo "                   book/data/beyond/*.nc"
+	@echo "                   book/data/beyond/*.nc and sliding_check.json (needs yade); days on 2 cores;"
+	@echo "                   CARRY=1 keeps the cases done in the committed files (--carry-from)"
 	@echo "  make bench       run the benchmarks: bench/run_bench.py \$$BENCH_ARGS, then the step profile"
 	@echo "                   bench/profile_step.py (writes bench/results.{md,json}, bench/profile.json)"
 	@echo "  make venv        create or refresh .venv from environment.txt (the others do this too)"
@@ -68,6 +70,7 @@ help:
 	  "BENCH_ARGS [$(BENCH_ARGS)]" "extra arguments for bench/run_bench.py" \
 	  "WORKERS [$(WORKERS)]" "dask workers of make beyond's LocalCluster (one thread each)" \
 	  "CAMPAIGN_ARGS [$(CAMPAIGN_ARGS)]" "extra liqdem campaign arguments, e.g. --scheduler tcp://HOST:8786" \
+	  "CARRY [$(CARRY)]" "1: make beyond's copied campaigns keep the cases done in their committed files (--carry-from)" \
 	  "PYTHON" "Python 3.11 that creates .venv [$(PYTHON)]" \
 	  "LIQDEM_CACHE" "compiled-kernel cache base, one folder per kernel-source hash [$(LIQDEM_CACHE)]" \
 	  "NUMBA_THREADING_LAYER" "numba threading layer [$(NUMBA_THREADING_LAYER)]"
@@ -152,7 +155,10 @@ MODEL_FORM := contact_radius overlap length
 COPIED_CAMPAIGNS := cyclic_rate cyclic_rate_default dt_convergence dt_convergence_uc3 calibrated_length \
   paper_size_phi0 paper_size_rest paper_size_steps paper_size_phi0_paper paper_size_radius_ri_rj \
   paper_size_contact_radius_r_star paper_size_screen_contact_radius_ri_rj paper_size_screen_radius_ri_rj \
-  paper_size_screen_contact_radius_r_star paper_size_stage3_contact_radius_ri_rj paper_size_stage3_contact_radius_r_star
+  paper_size_screen_contact_radius_r_star paper_size_stage3_contact_radius_ri_rj paper_size_stage3_contact_radius_r_star \
+  dt_timed_uc3 dt_timed_cyclic dt_timed_paper rolling_scale_band rolling_scale_map rolling_scale_map_dense \
+  rolling_scale_map_weak rolling_scale_map_weak_loose rolling_scale_cyclic_s1 rolling_scale_cyclic_s0p6 \
+  rolling_scale_cyclic_s0p4 rolling_scale_cyclic_s0p25 rolling_scale_cyclic_s0p1 rolling_scale_cyclic_s0p05
 beyond: $(STAMP)
 	for c in $(BEYOND_CAMPAIGNS); do \
 	  $(VENV)/bin/liqdem campaign book/campaigns/$$c.yaml --workers $(WORKERS) $(CAMPAIGN_ARGS); done
@@ -160,12 +166,18 @@ beyond: $(STAMP)
 	  $(VENV)/bin/liqdem campaign book/campaigns/model_form_$$a.yaml --workers $(WORKERS) $(CAMPAIGN_ARGS) && \
 	  cp data/beyond/model_form_$$a/model_form_$$a.nc book/data/beyond/model_form_$$a.nc; done
 	for c in $(COPIED_CAMPAIGNS); do \
-	  $(VENV)/bin/liqdem campaign book/campaigns/$$c.yaml --workers $(WORKERS) $(CAMPAIGN_ARGS); \
+	  $(VENV)/bin/liqdem campaign book/campaigns/$$c.yaml --workers $(WORKERS) $(CAMPAIGN_ARGS) \
+	    $(if $(CARRY),--carry-from book/data/beyond/$$c.nc); \
 	  cp data/beyond/$$c/$$c.nc book/data/beyond/$$c.nc; done    # failed cases are part of the result
 	cp data/beyond/dt_convergence/failures.json book/data/beyond/dt_convergence_failures.json
 	$(PY) -m liqdem.studies.preparation_checks --workers $(WORKERS) --rate-seeds 1,2,3 --wall-rate-factors 0.25 --default-seeds 1,2,3 --paper-lever-arms contact_radius,overlap,length --out book/data/beyond/preparation_checks.nc
 	NUMBA_NUM_THREADS=$(THREADS) $(PY) -m liqdem run all --scale paper --out data/beyond/paper
 	$(PY) -m liqdem.studies.ensemble --campaigns book/campaigns --paper data/beyond/paper --out book/data/beyond
+	$(PY) -m liqdem.studies.critical_state data/beyond/rolling_scale_map/cases data/beyond/rolling_scale_map_weak/cases \
+	  --out book/data/beyond/critical_state_map.nc
+	@command -v yade >/dev/null || { echo "error: sliding_check.json runs the shared case in YADE too: apt-get install yade" >&2; exit 2; }
+	$(MAKE) data SCALE=quick
+	$(PY) src/liqdem/studies/sliding_check.py --histories data/quick --samples data/quick --out book/data/beyond/sliding_check.json
 
 # ---- benchmarks ----------------------------------------------------------------
 bench: $(STAMP)
