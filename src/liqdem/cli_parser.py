@@ -184,7 +184,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--scheduler", default=None, metavar="ADDRESS",
                    help="address of a running dask scheduler, e.g. tcp://host:8786 (default: a LocalCluster here)")
     p.add_argument("--workers", type=int, default=2, metavar="N",
-                   help="worker processes of the LocalCluster, one thread each (default: 2)")
+                   help="worker processes of the LocalCluster, each running one case at a time (default: 2)")
     p.add_argument("--threads", type=int, default=1, metavar="N",
                    help="numba threads of each case (default: 1; the results do not depend on it): with few long "
                         "cases, e.g. one paper-size cyclic test, --workers 1 --threads 2 uses both cores of a "
