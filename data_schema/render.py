@@ -60,6 +60,8 @@ def _length(d: dict) -> str:
 
 def _units(v: dict) -> str:
     """The units cell: the units, and the CF standard name where the schema gives one."""
+    if v["units"] is None:                                # text: no units
+        return "(text)"
     text = _code(v["units"])
     return f"{text}, standard_name {_code(v['standard_name'])}" if v.get("standard_name") else text
 

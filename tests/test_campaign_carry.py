@@ -82,3 +82,40 @@ def test_a_carry_file_of_another_campaign_is_refused(tmp_path):
     with pytest.raises(ParameterError, match="--carry-from .*no such file"):
         run_campaign(spec, workers=1, quiet=True, carry_from=tmp_path / "nope.nc")
     assert main(["campaign", str(spec), "--quiet", "--carry-from", str(spec)]) == 2
+
+
+def test_a_cell_of_another_configuration_is_not_carried(tmp_path):
+    """Each done cell stores the digest of its case's configuration; a cell whose digest is not today's (a
+    default changed between the sessions) is not carried but runs anew, with a warning naming it; a file
+    combined before the digests existed is carried, its keys recorded as unchecked."""
+    from liqdem.campaign.combine import CombineWarning, case_digest, config_digest
+    from liqdem.campaign.spec import load_spec
+    spec = tmp_path / "c.yaml"
+    spec.write_text(SPEC)
+    first = run_campaign(spec, workers=1, quiet=True)
+    ds = xr.load_dataset(first["dataset"])
+    s = load_spec(spec)
+    for pt in s.cases():
+        h = xr.load_dataset(tmp_path / "out" / "cases" / s.key(pt) / "UC1.nc")
+        stored = str(ds["config_digest"].sel(test="UC1", seed=pt["seed"], scale="ci").values)
+        assert stored == config_digest(h.attrs["config"]) == case_digest(s, pt) and len(stored) == 16
+    stale = ds.copy()
+    cells = stale["config_digest"].values.copy()
+    cells[0, 1, 0] = "0" * 16                      # seed 2 made with another configuration
+    stale["config_digest"] = (stale["config_digest"].dims, cells, stale["config_digest"].attrs)
+    stale.to_netcdf(tmp_path / "stale.nc")
+    old = ds.drop_vars("config_digest")           # a file of schema 1.5.0
+    old.to_netcdf(tmp_path / "old.nc")
+    shutil.rmtree(tmp_path / "out")
+    with pytest.warns(CombineWarning, match=r"1 finished case\(s\) there hold another configuration.*seed=2"):
+        r = run_campaign(spec, workers=1, quiet=True, combine_only=True, carry_from=tmp_path / "stale.nc")
+    new = xr.load_dataset(r["dataset"])
+    assert r["carried"] == 1 and list(new["status"].values.ravel()) == [0, 2]
+    assert json.loads(new.attrs["carried_from"])["unchecked_keys"] == []
+    r = run_campaign(spec, workers=1, quiet=True, combine_only=True, carry_from=tmp_path / "old.nc")
+    new = xr.load_dataset(r["dataset"])
+    assert r["carried"] == 2 and list(new["status"].values.ravel()) == [0, 0]
+    rec = json.loads(new.attrs["carried_from"])
+    assert rec["unchecked_keys"] == rec["keys"] and len(rec["keys"]) == 2
+    assert list(new["config_digest"].values.ravel()) == ["", ""]   # not known, so not certified
+    assert validate_file(r["dataset"]) == []

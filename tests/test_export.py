@@ -49,7 +49,7 @@ def files(dense_sample, tmp_path_factory):
 def test_snapshots_store_positions_cell_radius_and_status(files):
     d, truth = files
     ds = read_dataset(d / "H.nc", "history")
-    assert ds.attrs["schema_version"] == "1.5.0"
+    assert ds.attrs["schema_version"] == "1.6.0"
     assert ds.sizes["snapshot"] == 3 and ds.sizes["particle"] == ds.attrs["n_particles"]
     for k, tr in enumerate(truth):
         np.testing.assert_array_equal(ds["snapshot_position"].values[k], tr["x"])

@@ -129,7 +129,7 @@ def ready(ds: xr.Dataset, kind: str) -> xr.Dataset:
 
 def test_schema_loads_and_is_consistent():
     sch = load_schema()
-    assert SCHEMA_VERSION == sch["schema_version"] == "1.5.0"
+    assert SCHEMA_VERSION == sch["schema_version"] == "1.6.0"
     assert set(sch["kinds"]) == {"history", "sample", "checkpoint", "campaign", "ensemble", "derived"}
     allowed_units = {"m", "s", "Pa", "N", "N m", "kg", "kg m2", "m s-1", "rad s-1", "s-1", "1",
                      "J"}
@@ -140,8 +140,9 @@ def test_schema_loads_and_is_consistent():
         assert len(names) == len(set(names)), kind
         for v in spec["variables"]:
             assert v["dims"] is None or set(v["dims"]) <= dims, (kind, v["name"])
-            assert v["units"] in allowed_units, (kind, v["name"])
-            assert v["dtype"] in {"float64", "int64", "int32", "int8"}
+            assert v["dtype"] in {"float64", "int64", "int32", "int8", "str"}
+            # a text variable has no units, every numeric one has units
+            assert (v["units"] is None) if v["dtype"] == "str" else (v["units"] in allowed_units), (kind, v["name"])
             assert v["long_name"] and v["meaning"]
             assert v.get("group") is None or v["group"] in spec["groups"]
         for a in spec["attributes"]:
@@ -489,3 +490,14 @@ def test_file_with_unknown_kind_and_invalid_content(tmp_path):
 
 def test_schema_path_points_at_repo_copy():
     assert schema.schema_path() == REPO / "data_schema" / "schema.json"
+
+
+def test_a_text_variable_must_hold_text():
+    """The campaign kind's config_digest is declared as text: a number there is refused, naming it."""
+    from liqdem.schema_checks import check_variable
+    entry = next(v for v in kind_spec("campaign")["variables"] if v["name"] == "config_digest")
+    ok = xr.DataArray(np.array(["ab", ""], dtype=object), dims=("seed",))
+    assert check_variable(entry, ok, False, {"seed"}) == []
+    assert check_variable(entry, ok.astype(str), False, {"seed"}) == []
+    bad = check_variable(entry, xr.DataArray(np.zeros(2), dims=("seed",)), False, {"seed"})
+    assert bad == ["Variable 'config_digest' must hold text but has dtype float64."]

@@ -201,8 +201,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help="a combined file of this campaign (e.g. the committed book/data/beyond/NAME.nc): the "
                         "cases done there and not in OUT/cases count as done, are not run again and go into "
                         "OUT/<name>.nc as they are there (its carried_from attribute names the file, its commit "
-                        "and the keys), so a campaign resumes on a machine without its case folders; refused "
-                        "if the file is of another campaign name, overrides or grid names")
+                        "and the keys), so a campaign resumes on a machine without its case folders; a case "
+                        "whose stored configuration digest is not today's (a default changed since) is run "
+                        "again instead; refused if the file is of another campaign name, overrides or grid names")
     p.add_argument("--only", action="append", default=[], metavar="NAME=VALUE[,VALUE...]",
                    help="run only the grid points with these values of the grid name NAME (repeatable: "
                         "--only test=UC1,UC3 --only seed=1); the others stay as they are (finished ones are "

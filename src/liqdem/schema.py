@@ -365,7 +365,8 @@ def annotate(ds, kind: str):
     for v in kind_spec(kind, schema)["variables"]:
         if v["name"] in out.variables:
             attrs = out.variables[v["name"]].attrs
-            attrs.setdefault("units", v["units"])
+            if v["units"] is not None:                  # None: text, no units
+                attrs.setdefault("units", v["units"])
             attrs.setdefault("long_name", v["long_name"])
             if "standard_name" in v:
                 attrs.setdefault("standard_name", v["standard_name"])

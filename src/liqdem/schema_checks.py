@@ -113,13 +113,18 @@ def check_variable(v: dict, var, required: bool, kind_dims: set) -> list[str]:
                        f"{', '.join(sorted(kind_dims))}.")
     elif tuple(var.dims) != tuple(v["dims"]):
         out.append(f"Variable '{name}' must have dims {tuple(v['dims'])} but has {tuple(var.dims)}.")
-    if np.dtype(var.dtype) != np.dtype(v["dtype"]):
+    if v["dtype"] == "str":                               # text: fixed-width or variable-length strings
+        if var.dtype.kind not in "OUS":
+            out.append(f"Variable '{name}' must hold text but has dtype {var.dtype}.")
+    elif np.dtype(var.dtype) != np.dtype(v["dtype"]):
         out.append(f"Variable '{name}' must have dtype {v['dtype']} but has {var.dtype}.")
     if "standard_name" in v and var.attrs.get("standard_name", v["standard_name"]) != v["standard_name"]:
         out.append(f"Variable '{name}' has standard_name {var.attrs['standard_name']!r}; expected "
                    f"{v['standard_name']!r}.")
     units = var.attrs.get("units")
-    if units is None:
+    if v["units"] is None:                                # a text variable: no units
+        pass
+    elif units is None:
         out.append(f"Variable '{name}' has no 'units' attribute; expected {v['units']!r}.")
     elif units != v["units"]:
         out.append(f"Variable '{name}' has units {units!r}; expected {v['units']!r}.")

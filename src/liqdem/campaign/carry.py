@@ -4,9 +4,12 @@ A campaign resumes from its case folders (``OUT/cases/<key>/``); a fresh clone h
 combined file (e.g. ``book/data/beyond/<name>.nc``).  ``liqdem campaign SPEC --carry-from FILE`` reads that
 file: each grid point done there (status 0) and with no finished case folder here counts as done, is not run
 again, and its cells (every variable of the combined file along the grid) are copied into the new combined
-file as they are, bit for bit.  The new file names what it carried in its ``carried_from`` attribute (the
-file's commit, creation time and the keys, and that file's own ``carried_from`` where it had one) and the
-carried cases' commits in ``source_commits``.
+file as they are, bit for bit.  A cell is carried only while it is still the spec's configuration: where the
+file stores the case's ``config_digest`` (files combined since schema 1.6.0) and today's configuration of that
+grid point has another (a default changed since), the cell is not carried and the case runs anew.  The new
+file names what it carried in its ``carried_from`` attribute (the file's commit, creation time and the keys,
+the keys it could not check for want of a stored digest, and that file's own ``carried_from`` where it had
+one) and the carried cases' commits in ``source_commits``.
 
 Public: :func:`load_carry`, :func:`carried_cells`, :func:`carry_into`, :class:`Carry`.
 """
@@ -21,16 +24,21 @@ import numpy as np
 import xarray as xr
 
 from ..params import ParameterError
+from .combine import CombineWarning, case_digest
 from .spec import GRID_DEFAULTS, CampaignSpec
 
 
 @dataclass(frozen=True)
 class Carry:
     """A combined file to carry finished cases from: ``ds`` (loaded), its ``path`` and ``done``, the keys of
-    the spec's grid points done in it, each with its index tuple into ``ds`` over the spec's grid names."""
+    the spec's grid points done in it, each with its index tuple into ``ds`` over the spec's grid names;
+    ``unchecked``: those of them whose configuration the file does not record (no ``config_digest``);
+    ``stale``: the points done there with another configuration than today's (not carried)."""
     path: Path
     ds: xr.Dataset
     done: dict = field(default_factory=dict)
+    unchecked: frozenset = frozenset()
+    stale: tuple = ()
 
 
 def load_carry(path, spec: CampaignSpec) -> Carry:
@@ -58,13 +66,28 @@ def load_carry(path, spec: CampaignSpec) -> Carry:
     if sorted(made.get("grid", {}) or ["test"]) != sorted(names):
         raise ParameterError(f"--carry-from {path}: its grid names {sorted(made.get('grid', {}))} differ from "
                              f"the spec's {sorted(names)}")
-    done = {}
+    done, unchecked, stale = {}, set(), []
     status = ds["status"].transpose(*names).values
+    digests = ds["config_digest"].transpose(*names).values if "config_digest" in ds else None
     for pt in spec.cases():
         idx = _index(ds, names, pt)
-        if idx is not None and int(status[idx]) == 0:
-            done[spec.key(pt)] = idx
-    return Carry(path=path, ds=ds, done=done)
+        if idx is None or int(status[idx]) != 0:
+            continue
+        key = spec.key(pt)
+        stored = str(digests[idx]) if digests is not None else ""
+        if stored and stored != case_digest(spec, pt):
+            stale.append(key)
+            continue
+        done[key] = idx
+        if not stored:
+            unchecked.add(key)
+    if stale:
+        import warnings
+        warnings.warn(f"--carry-from {path}: {len(stale)} finished case(s) there hold another configuration than "
+                      f"the spec's today (a default changed since) and are not carried; they run anew: "
+                      f"{', '.join(sorted(stale)[:5])}{' ...' if len(stale) > 5 else ''}", CombineWarning,
+                      stacklevel=2)
+    return Carry(path=path, ds=ds, done=done, unchecked=frozenset(unchecked), stale=tuple(sorted(stale)))
 
 
 def carried_cells(carry: Carry | None, keys) -> dict:
@@ -105,7 +128,8 @@ def carry_into(out: xr.Dataset, spec: CampaignSpec, carry: Carry, keys) -> xr.Da
     if commits:
         out.attrs["source_commits"] = ", ".join(sorted(commits))
     record = {"file": carry.path.name, "git_commit": src.attrs.get("git_commit"),
-              "created": src.attrs.get("created"), "keys": sorted(keys)}
+              "created": src.attrs.get("created"), "keys": sorted(keys),
+              "unchecked_keys": sorted(k for k in keys if k in carry.unchecked)}
     if src.attrs.get("carried_from"):            # that file carried cases too: keep its record inside
         record["its_carried_from"] = json.loads(src.attrs["carried_from"])
     out.attrs["carried_from"] = json.dumps(record)

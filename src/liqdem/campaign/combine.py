@@ -7,6 +7,7 @@ combined file use :func:`done_values` and :func:`liquefied_n_l` to leave unfinis
 
 from __future__ import annotations
 
+import hashlib
 import json
 from pathlib import Path
 
@@ -60,6 +61,26 @@ COORD_ATTRS = {"test": ("", "test id"), "seed": ("1", "seed of the random cloud"
                "rolling_limit_scale": ("1", "factor s on the rolling limit of the reading (M_max = s L_r F_n)")}
 
 
+def config_digest(text: str) -> str:
+    """The first 16 hex digits of the SHA-256 of a case's configuration text (a history's ``config``
+    attribute, or a sample's ``preparation_key`` for a prepare-only campaign): the ``config_digest`` a
+    combined file stores per case, so that a later run can tell whether a cell is still its configuration."""
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+def case_digest(spec: CampaignSpec, pt: dict) -> str:
+    """:func:`config_digest` of what the grid point ``pt`` of ``spec`` runs today (its history's configuration,
+    or its sample's key where the campaign is prepare-only); "" where the point cannot be configured."""
+    try:
+        c = spec.case(pt)
+    except ParameterError:
+        return ""
+    if spec.overrides.get("prepare_only"):
+        from ..api import sample_key
+        return config_digest(sample_key(c))
+    return config_digest(c.config)
+
+
 def done_values(r, test: str, var: str):
     """(n_seed,) float values of ``var`` for ``test`` in a combined campaign slice ``r`` over
     (test, seed), NaN where that case is not done (status ≠ 0); the one place where the readers of
@@ -97,6 +118,7 @@ def sample_measures(sample_file) -> dict | None:
     out["void_ratio"] = void_ratio(sim)
     out["n_particles"] = float(sim.n_particles)
     out["git_commit"] = str(ds.attrs.get("git_commit", "unknown"))
+    out["preparation_key"] = str(ds.attrs.get("preparation_key", ""))
     return out
 
 
@@ -115,6 +137,7 @@ def combine(spec: CampaignSpec, failed=frozenset(), missing=frozenset()):
     status = np.full(shape, 2, dtype=np.int8)
     prep_only = bool(spec.overrides.get("prepare_only"))
     end = np.full(shape, "", dtype=object)
+    digest = np.full(shape, "", dtype=object)      # config_digest of each done case
     response = np.full(shape, -1, dtype=np.int8)
     foreign, no_sample = [], []         # case files of another configuration; finished cases without a sample
     commits = set()                     # of the case files combined
@@ -142,6 +165,7 @@ def combine(spec: CampaignSpec, failed=frozenset(), missing=frozenset()):
             data["void_ratio_before_shear"][idx] = sm["void_ratio"]
             data["n_particles"][idx] = sm["n_particles"]
             status[idx] = 0
+            digest[idx] = config_digest(sm["preparation_key"])
             commits.add(sm["git_commit"])
             continue
         f = Path(spec.out) / "cases" / key / f"{pt['test']}.nc"
@@ -164,6 +188,7 @@ def combine(spec: CampaignSpec, failed=frozenset(), missing=frozenset()):
         end[idx] = str(s.get("end_reason", ""))
         response[idx] = response_code(ds)
         status[idx] = 0
+        digest[idx] = config_digest(str(ds.attrs.get("config", "")))
         commits.add(str(ds.attrs.get("git_commit", "unknown")))
     out = xr.Dataset(coords={n: (n, np.array(coords[n], dtype=object if n in ("test", "scale") else None))
                              for n in dims})
@@ -181,6 +206,9 @@ def combine(spec: CampaignSpec, failed=frozenset(), missing=frozenset()):
                                      "flag_meanings": "done failed missing"})
     out["end_reason"] = (dims, end, {"long_name": "why the test ended (a failed case: why it failed)"})
     out["response"] = (dims, response, response_attrs())
+    out["config_digest"] = (dims, digest, {"long_name": "SHA-256 (16 hex digits) of the configuration of each done "
+                                                        "case (liqdem.campaign.combine.config_digest); empty where "
+                                                        "not done or not known"})
     from ..ncio import provenance
     out.attrs.update({"kind": "campaign", "title": f"liqdem campaign {spec.name}", "Conventions": "CF-1.8",
                       "campaign_spec": json.dumps({"name": spec.name, "grid": {k: list(v) for k, v in spec.grid.items()},
