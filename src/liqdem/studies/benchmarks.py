@@ -10,11 +10,12 @@ each header says.
 
 from __future__ import annotations
 
+from ..paper import TABLE1
 from .sources import bench_dir, load_json
 from .tables import Plain
 
-N_PAPER = 13528
-"""The paper's number of particles, the size the targets are judged at."""
+N_PAPER = TABLE1.n_particles
+"""The paper's number of particles (its Table 1), the size the targets are judged at."""
 NAMES = {"liqdem": "liqdem (ours)", "liqdem-walls": "liqdem, six walls (ours)", "yade": "YADE", "liggghts": "LIGGGHTS"}
 RECORD_HEADER = ["code", "N", "threads", "dt (s)", "steps", "wall (s)", "M particle-steps/s", "peak RSS (MB)",
                  "clean/all runs"]
