@@ -51,3 +51,18 @@ def test_the_timed_check_on_the_committed_files():
     assert v["case"] == timed["case"] and len(v["moved"]) == len(timed["outside"])
     got = words.sentences("performance", "timed", v)
     assert got["timed_moved"].text.count(" (moved ") == len(timed["outside"])
+
+
+def test_a_pending_paper_check_says_what_it_has_judged():
+    """While some factors are incomplete, the comparisons whose factors are both complete are said."""
+    paper = {**_paper("pending", 12, 18), "verdicts": [("0.1 against 0.05", None), ("0.2 against 0.05", None),
+                                                      ("0.2 against 0.1", True)]}
+    got = words.sentences("performance", "timed", book.timed_values(_timed("converged"), paper))
+    assert got["timed_paper"].text.endswith("its verdict waits for the cases still running (they resume where they "
+                                            "stopped); judged so far: 0.2 against 0.1, the same within the seed scatter")
+    paper["verdicts"] = [("0.1 against 0.05", False), ("0.2 against 0.05", None), ("0.2 against 0.1", None)]
+    got = words.sentences("performance", "timed", book.timed_values(_timed("converged"), paper))
+    assert got["timed_paper"].text.endswith("judged so far: 0.1 against 0.05, not the same")
+    paper["verdicts"] = [("0.2 against 0.1", None)]
+    got = words.sentences("performance", "timed", book.timed_values(_timed("converged"), paper))
+    assert got["timed_paper"].text.endswith("(they resume where they stopped)")

@@ -28,9 +28,15 @@ timed:
     join: "; "
     empty: nothing
     item: {case: observable, e_UC3: *e3, e_UC1: *e1, n_l: *nl}
+  timed_paper_judged_list:
+    each: paper_judged
+    join: "; "
+    empty: ""
+    item: {case: same, true: "{label}, the same within the seed scatter", false: "{label}, not the same"}
+  timed_paper_judged: {case: paper_has_judged, true: "; judged so far: {timed_paper_judged_list}", false: ""}
   timed_paper_verdict:
     case: paper_case
-    pending: its verdict waits for the cases still running (they resume where they stopped)
+    pending: its verdict waits for the cases still running (they resume where they stopped){timed_paper_judged}
     converged: >-
       0.2 gives the same e, UC3 responses and N_L as both smaller steps at the paper's size too (outside the
       finest step's seed scatter: {timed_paper_moved})
